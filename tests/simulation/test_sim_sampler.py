@@ -27,7 +27,8 @@ def _raw_run(model, moves, n_moves, seed=0):
                        model.diameter, mv.crank_max_angle, mv.pivot_max_angle,
                        mv.pivot_fraction, mv.passage_threshold, 0.0])
     ip = np.array([model.n_excluded_neighbours, mv.max_span,
-                   0 if model.writhe == "gauss" else 1, 10**9], dtype=np.int64)
+                   0 if model.writhe == "gauss" else 1, 10**9,
+                   0 if mv.passage_threshold is None else 1], dtype=np.int64)
     n = model.n
     rand = np.random.default_rng(seed).random((n_moves, 6))
     K._mc_chunk(st.tang, st.pos, st.pos.copy(), st.wmat, st.state, st.counters, rand, params,
@@ -50,13 +51,19 @@ def test_incremental_writhe_equals_full_recompute(method):
         K._fill_writhe_matrix(st.pos, wm)
         assert np.max(np.abs(wm - st.wmat)) < 1e-10
     else:
-        # the Fuller increments are blind to strand passages (Wr jumps by 2): the raw
-        # kernel is exact modulo 2, ...
-        k = (st.state[0] - exact) / 2
-        assert k == pytest.approx(round(k), abs=1e-9)
-        assert st.counters[K.C_EXACT_FULLER] > 0
-        # ... and the sampler redoes such blocks with the exact kernel
+        # with the sweep test no strand passes, so the Fuller increments (axis pole, z
+        # pole, or the exact fallback) are exact, not merely exact modulo 2
+        assert st.state[0] == pytest.approx(exact, abs=1e-9)
+        assert st.counters[K.C_AXIS_POLE] > 0.5 * 30000
+        assert st.counters[K.C_REJ_SWEPT] > 0  # passages were attempted and refused
         r = simulate(model, 30000, equilibrate=0, seed=1, moves=MoveSettings(chunk_moves=5000))
+        assert r.diagnostics["fuller_blocks_redone_exactly"] == 0
+        assert r.diagnostics["max_writhe_drift_turns"] < 1e-9
+        # the safety net: a phantom chain (no passage test) lets strands pass, the
+        # Fuller increments miss the jumps of 2, and the sampler redoes those blocks
+        # exactly (with the Gauss kernel and the same random numbers)
+        r = simulate(model, 30000, equilibrate=0, seed=1,
+                     moves=MoveSettings(chunk_moves=5000, passage_threshold=None))
         assert r.diagnostics["fuller_blocks_redone_exactly"] > 0
         assert r.diagnostics["final_writhe_turns"] == pytest.approx(
             K._writhe_gauss(r.final_positions), abs=1e-9)
@@ -73,7 +80,9 @@ def test_constraints_hold_after_moves():
     assert np.allclose(t[-1], [0, 0, 1], atol=1e-12)
     assert np.all(st.pos[1:, 2] > 0.0)
     assert K._min_nonlocal_distance(st.pos, model.n_excluded_neighbours) >= 4.0
-    assert st.counters[K.C_ACC_CRANK] > 1000 and st.counters[K.C_ACC_PIVOT] > 1000
+    # enough accepted moves for the checks above to mean something (a collapsed, writhed
+    # chain at 0.2 pN: most moves are refused by the hard core or as strand passages)
+    assert st.counters[K.C_ACC_CRANK] > 500 and st.counters[K.C_ACC_PIVOT] > 500
 
 
 def test_same_seed_same_results_and_different_seed_differs():
@@ -114,18 +123,20 @@ def test_checkpoint_resume_is_bit_identical(tmp_path, method):
 @pytest.mark.parametrize("kw", [dict(force=2.0, turns=1.0, length=90.0),
                                 dict(force=0.3, turns=6.0, length=150.0)])
 def test_gauss_and_fuller_modes_give_the_same_trajectory(kw):
-    """The Fuller mode (increments + exact fallback near -z + exact redo of blocks with a
-    strand passage) makes the same Metropolis decisions as the exact Gauss mode, so with
-    the same seed both chains follow the same path - also at low force and high writhe,
-    where tangents visit -z and passages (around the closing rays) are attempted."""
+    """The Fuller mode (axis-pole increments, z-pole increments, exact fallback) makes the
+    same Metropolis decisions as the exact Gauss mode, so with the same seed both chains
+    follow the same path - also at low force and high writhe, where tangents visit -z and
+    strand passages (mostly around the closing rays) are attempted and refused."""
     mv = MoveSettings(chunk_moves=5000)
     g = simulate(ChainModel(writhe="gauss", **kw), 30000, seed=11, moves=mv)
     f = simulate(ChainModel(writhe="fuller", **kw), 30000, seed=11, moves=mv)
     assert np.allclose(g.extension_samples, f.extension_samples, atol=1e-8)
     assert np.allclose(g.writhe_samples, f.writhe_samples, atol=1e-8)
     if kw["force"] < 1:
-        assert f.diagnostics["fuller_blocks_redone_exactly"] > 0
+        assert f.diagnostics["fuller_blocks_redone_exactly"] == 0  # no passage slipped
+        assert f.diagnostics["rejected_swept_passage"] > 0
         assert g.diagnostics["rejected_strand_passage"] > 0
+        assert f.diagnostics["axis_pole_fuller_moves"] > 0.5 * 33000
 
 
 @pytest.mark.skipif(not HAVE_NUMBA, reason="1.2e6 moves need numba for speed")

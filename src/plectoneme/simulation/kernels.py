@@ -30,7 +30,8 @@ TWO_PI = 2.0 * math.pi
 # indices of the integer counters of the Monte Carlo kernel
 C_ATT_CRANK, C_ACC_CRANK, C_ATT_PIVOT, C_ACC_PIVOT = 0, 1, 2, 3
 C_REJ_EV, C_REJ_SURFACE, C_REJ_PASSAGE, C_EXACT_FULLER = 4, 5, 6, 7
-N_COUNTERS = 8
+C_REJ_SWEPT, C_AXIS_POLE = 8, 9
+N_COUNTERS = 10
 
 
 # --------------------------------------------------------------------------- geometry
@@ -351,6 +352,372 @@ def _fuller_path_may_cross(tang, s, e, ax, ay, az, ang):
     return False
 
 
+# --------------------------------------------------------------------------- axis-pole Fuller
+@njit(cache=True)
+def _pole_term(px, py, pz, ax, ay, az, bx, by, bz):
+    """Signed solid angle of the geodesic triangle (p, a, b) of unit vectors.
+
+    Van Oosterom & Strackee (1983): tan(Omega/2) = p.(a x b) / (1 + p.a + p.b + a.b).
+    With p = z this is ``_fuller_term``.
+    """
+    num = px * (ay * bz - az * by) + py * (az * bx - ax * bz) + pz * (ax * by - ay * bx)
+    den = 1.0 + px * ax + py * ay + pz * az + px * bx + py * by + pz * bz + ax * bx + ay * by \
+        + az * bz
+    return 2.0 * math.atan2(num, den)
+
+
+@njit(cache=True)
+def _angle_in_range(psi, ang, slack):
+    """Is the angle psi (any real) in [0, ang] (ang > 0) or [ang, 0] (ang < 0), mod 2 pi?"""
+    p = psi % TWO_PI  # in [0, 2 pi)
+    if ang >= 0.0:
+        return p <= ang + slack or p >= TWO_PI - slack
+    return p >= TWO_PI + ang - slack or p <= slack
+
+
+@njit(cache=True)
+def _junction_arc_hits_axis(a, b, ux, uy, uz, ang):
+    """Does the geodesic arc from the fixed unit vector a to R(psi) b pass through +u or -u
+    for some psi between 0 and ang (R = rotation about the unit u)?  Returns
+    (hits +u, hits -u); conservative (True) when close to degenerate.
+
+    The arc passes through q = +-u only where a, R(psi) b and u are coplanar:
+    (u x a).R(psi) b = alpha cos psi + beta sin psi = 0, two angles psi; at each, q is on
+    the minor arc iff (a x q).n >= 0 and (q x b).n >= 0 with n = a x R(psi) b.
+    """
+    tol = 1e-9
+    au = a[0] * ux + a[1] * uy + a[2] * uz
+    bu = b[0] * ux + b[1] * uy + b[2] * uz
+    if abs(au) > 1.0 - 1e-10 or abs(bu) > 1.0 - 1e-10:
+        return True, True
+    kx = uy * a[2] - uz * a[1]
+    ky = uz * a[0] - ux * a[2]
+    kz = ux * a[1] - uy * a[0]
+    bpx, bpy, bpz = b[0] - bu * ux, b[1] - bu * uy, b[2] - bu * uz  # b_perp
+    wx = uy * bpz - uz * bpy  # w = u x b_perp
+    wy = uz * bpx - ux * bpz
+    wz = ux * bpy - uy * bpx
+    alpha = kx * bpx + ky * bpy + kz * bpz
+    beta = kx * wx + ky * wy + kz * wz
+    if math.hypot(alpha, beta) < 1e-12:
+        return True, True
+    delta = math.atan2(beta, alpha)
+    hit_p = False
+    hit_m = False
+    for sgn in (1.0, -1.0):
+        psi = delta + sgn * 0.5 * math.pi
+        if not _angle_in_range(psi, ang, 1e-9):
+            continue
+        c = math.cos(psi)
+        sn = math.sin(psi)
+        qx = bu * ux + bpx * c + wx * sn
+        qy = bu * uy + bpy * c + wy * sn
+        qz = bu * uz + bpz * c + wz * sn
+        nx = a[1] * qz - a[2] * qy
+        ny = a[2] * qx - a[0] * qz
+        nz = a[0] * qy - a[1] * qx
+        nn = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if nn < 1e-10:
+            if a[0] * qx + a[1] * qy + a[2] * qz < 0.0:
+                return True, True  # antipodal ends: the arc is undefined
+            continue  # equal ends: a point, away from +-u (checked above)
+        # (a x u).n and (u x q).n
+        xa = (a[1] * uz - a[2] * uy) * nx + (a[2] * ux - a[0] * uz) * ny + (a[0] * uy - a[1] * ux) * nz
+        xb = (uy * qz - uz * qy) * nx + (uz * qx - ux * qz) * ny + (ux * qy - uy * qx) * nz
+        if xa >= -tol * nn and xb >= -tol * nn:
+            hit_p = True
+        if xa <= tol * nn and xb <= tol * nn:
+            hit_m = True
+    return hit_p, hit_m
+
+
+@njit(cache=True)
+def _axis_pole_dwr(tang, new_t, s, e, ax, ay, az, ang):
+    """Writhe change of a rigid rotation of t_s..t_e about the unit a, from Fuller's
+    theorem with the pole p = +-a (turns), or NaN when neither pole is safe.
+
+    Fuller (1978): without strand passages, dWr = (1/2 pi) x (change of the area of the
+    tangent indicatrix), and the area can be summed as geodesic triangles (p, t_q,
+    t_{q+1}) from any pole p as long as no arc crosses -p during the move.  With p = +-a
+    the triangles of the rotated arcs are invariant (R p = p), so only the two junction
+    arcs (t_{s-1}, t_s) and (t_e, t_{e+1}) change: O(1) per move.  A pole is used only
+    if neither junction arc passes through -p for any intermediate angle (exact test,
+    ``_junction_arc_hits_axis``).
+    """
+    p1, m1 = _junction_arc_hits_axis(tang[s - 1], tang[s], ax, ay, az, ang)
+    p2, m2 = _junction_arc_hits_axis(tang[e + 1], tang[e], ax, ay, az, ang)
+    plus_ok = not (m1 or m2)   # pole +a needs -a never crossed
+    minus_ok = not (p1 or p2)  # pole -a needs +a never crossed
+    if not plus_ok and not minus_ok:
+        return np.nan
+    me = e - s
+    if plus_ok and minus_ok:
+        # better conditioned pole: the one whose antipode is farther from the four tangents
+        lo_p = 2.0
+        lo_m = 2.0
+        for v0, v1, v2 in ((tang[s - 1, 0], tang[s - 1, 1], tang[s - 1, 2]),
+                           (tang[s, 0], tang[s, 1], tang[s, 2]),
+                           (tang[e, 0], tang[e, 1], tang[e, 2]),
+                           (tang[e + 1, 0], tang[e + 1, 1], tang[e + 1, 2])):
+            d = v0 * ax + v1 * ay + v2 * az
+            lo_p = min(lo_p, 1.0 + d)
+            lo_m = min(lo_m, 1.0 - d)
+        sg = 1.0 if lo_p >= lo_m else -1.0
+    else:
+        sg = 1.0 if plus_ok else -1.0
+    px, py, pz = sg * ax, sg * ay, sg * az
+    f0, f1, f2 = tang[s - 1, 0], tang[s - 1, 1], tang[s - 1, 2]
+    g0, g1, g2 = tang[e + 1, 0], tang[e + 1, 1], tang[e + 1, 2]
+    d = (_pole_term(px, py, pz, f0, f1, f2, new_t[0, 0], new_t[0, 1], new_t[0, 2])
+         - _pole_term(px, py, pz, f0, f1, f2, tang[s, 0], tang[s, 1], tang[s, 2])
+         + _pole_term(px, py, pz, new_t[me, 0], new_t[me, 1], new_t[me, 2], g0, g1, g2)
+         - _pole_term(px, py, pz, tang[e, 0], tang[e, 1], tang[e, 2], g0, g1, g2))
+    return d / TWO_PI
+
+
+# --------------------------------------------------------------------------- strand passages
+@njit(cache=True)
+def _rot_hit(p0, dp, p_inf, q0, dq, q_inf, c, ux, uy, uz, ang):
+    """Does P = p0 + lam dp (lam in [0, 1], or [0, inf) if p_inf), rotated about the axis
+    through c along the unit u by some angle between 0 and ang, meet the fixed
+    Q = q0 + mu dq (mu in [0, 1] or [0, inf))?  Conservative (True) when degenerate.
+
+    Rotation keeps the height h = (x - c).u and the distance rho from the axis, so a
+    meeting point has h_P(lam) = h_Q(mu) (linear: eliminates one parameter) and
+    rho_P^2 = rho_Q^2 (then a quadratic in the other); at each root the azimuth from P
+    to Q about u must lie in the swept range.
+    """
+    slack = 1e-9
+    rpx, rpy, rpz = p0[0] - c[0], p0[1] - c[1], p0[2] - c[2]
+    rqx, rqy, rqz = q0[0] - c[0], q0[1] - c[1], q0[2] - c[2]
+    hp0 = rpx * ux + rpy * uy + rpz * uz
+    hdp = dp[0] * ux + dp[1] * uy + dp[2] * uz
+    hq0 = rqx * ux + rqy * uy + rqz * uz
+    hdq = dq[0] * ux + dq[1] * uy + dq[2] * uz
+    # perpendicular parts
+    a0x, a0y, a0z = rpx - hp0 * ux, rpy - hp0 * uy, rpz - hp0 * uz
+    b0x, b0y, b0z = dp[0] - hdp * ux, dp[1] - hdp * uy, dp[2] - hdp * uz
+    c0x, c0y, c0z = rqx - hq0 * ux, rqy - hq0 * uy, rqz - hq0 * uz
+    d0x, d0y, d0z = dq[0] - hdq * ux, dq[1] - hdq * uy, dq[2] - hdq * uz
+    lp = math.sqrt(dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2])
+    lq = math.sqrt(dq[0] * dq[0] + dq[1] * dq[1] + dq[2] * dq[2])
+    scale = max(lp, lq)
+    if abs(hdp) >= abs(hdq):
+        if abs(hdp) < 1e-12 * lp:
+            # both perpendicular to the axis (measure zero): hit unless at different heights
+            return abs(hp0 - hq0) <= 1e-9 * scale
+        # lam = l0 + l1 t, mu = t
+        l0 = (hq0 - hp0) / hdp
+        l1 = hdq / hdp
+        ax_, ay_, az_ = a0x + l0 * b0x, a0y + l0 * b0y, a0z + l0 * b0z
+        bx_, by_, bz_ = l1 * b0x, l1 * b0y, l1 * b0z
+        cx_, cy_, cz_ = c0x, c0y, c0z
+        dx_, dy_, dz_ = d0x, d0y, d0z
+        la, lb, ma, mb = l0, l1, 0.0, 1.0
+    else:
+        if abs(hdq) < 1e-12 * lq:
+            return abs(hp0 - hq0) <= 1e-9 * scale
+        # mu = m0 + m1 t, lam = t
+        m0 = (hp0 - hq0) / hdq
+        m1 = hdp / hdq
+        ax_, ay_, az_ = a0x, a0y, a0z
+        bx_, by_, bz_ = b0x, b0y, b0z
+        cx_, cy_, cz_ = c0x + m0 * d0x, c0y + m0 * d0y, c0z + m0 * d0z
+        dx_, dy_, dz_ = m1 * d0x, m1 * d0y, m1 * d0z
+        la, lb, ma, mb = 0.0, 1.0, m0, m1
+    # |A + t B|^2 = |C + t D|^2
+    qa = (bx_ * bx_ + by_ * by_ + bz_ * bz_) - (dx_ * dx_ + dy_ * dy_ + dz_ * dz_)
+    qb = 2.0 * ((ax_ * bx_ + ay_ * by_ + az_ * bz_) - (cx_ * dx_ + cy_ * dy_ + cz_ * dz_))
+    qc = (ax_ * ax_ + ay_ * ay_ + az_ * az_) - (cx_ * cx_ + cy_ * cy_ + cz_ * cz_)
+    big = (abs(qa) + abs(qb) + abs(qc))
+    if big == 0.0:
+        return True
+    roots = np.empty(2)
+    nr = 0
+    if abs(qa) <= 1e-12 * big:
+        if abs(qb) <= 1e-12 * big:
+            return abs(qc) <= 1e-12 * big
+        roots[0] = -qc / qb
+        nr = 1
+    else:
+        disc = qb * qb - 4.0 * qa * qc
+        if disc < -1e-12 * (qb * qb + abs(4.0 * qa * qc)):
+            return False
+        sq = math.sqrt(max(disc, 0.0))
+        qq = -0.5 * (qb + (sq if qb >= 0.0 else -sq))
+        if qq == 0.0:
+            roots[0] = 0.0
+            nr = 1
+        else:
+            roots[0] = qq / qa
+            roots[1] = qc / qq
+            nr = 2
+    for i in range(nr):
+        t = roots[i]
+        lam = la + lb * t
+        mu = ma + mb * t
+        if lam < -slack or mu < -slack:
+            continue
+        if (not p_inf and lam > 1.0 + slack) or (not q_inf and mu > 1.0 + slack):
+            continue
+        px, py, pz = ax_ + t * bx_, ay_ + t * by_, az_ + t * bz_
+        qx, qy, qz = cx_ + t * dx_, cy_ + t * dy_, cz_ + t * dz_
+        rho2 = px * px + py * py + pz * pz
+        if rho2 < 1e-18 * scale * scale:
+            return True  # meeting on the axis
+        cr = ux * (py * qz - pz * qy) + uy * (pz * qx - px * qz) + uz * (px * qy - py * qx)
+        theta = math.atan2(cr, px * qx + py * qy + pz * qz)
+        if _angle_in_range(theta, ang, slack):
+            return True
+    return False
+
+
+@njit(cache=True)
+def _trans_ray_hit(c, ux, uy, uz, w, ang, q0, dq):
+    """Does the vertical ray {B(psi) + t z, t >= 0}, with base B(psi) = c + R(psi) w on
+    its rotation arc about (c, u), psi between 0 and ang, meet the fixed segment
+    q0 + mu dq, mu in [0, 1]?  (The closing ray above the bead during a pivot move.)
+
+    The ray meets the segment only when B(psi) lies in the vertical plane through it:
+    n.(B(psi) - q0) = 0 with n = dq x z, i.e. alpha cos psi + beta sin psi + gamma = 0.
+    A vertical segment (n = 0) is parallel to the ray and never crossed.
+    """
+    slack = 1e-9
+    nx = dq[1]
+    ny = -dq[0]
+    lq2 = dq[0] * dq[0] + dq[1] * dq[1] + dq[2] * dq[2]
+    nh2 = nx * nx + ny * ny
+    if nh2 < 1e-18 * lq2:
+        return False
+    wu = w[0] * ux + w[1] * uy + w[2] * uz
+    wpx, wpy, wpz = w[0] - wu * ux, w[1] - wu * uy, w[2] - wu * uz
+    vx = uy * wpz - uz * wpy
+    vy = uz * wpx - ux * wpz
+    vz = ux * wpy - uy * wpx
+    ox, oy, oz = c[0] + wu * ux - q0[0], c[1] + wu * uy - q0[1], c[2] + wu * uz - q0[2]
+    alpha = nx * wpx + ny * wpy
+    beta = nx * vx + ny * vy
+    gamma = nx * ox + ny * oy
+    r = math.hypot(alpha, beta)
+    scale = math.sqrt(lq2 * nh2)
+    if r <= 1e-12 * scale:
+        return abs(gamma) <= 1e-9 * scale  # the base does not move across the plane
+    if abs(gamma) > r * (1.0 + 1e-12):
+        return False
+    delta = math.atan2(beta, alpha)
+    phi = math.acos(min(1.0, max(-1.0, -gamma / r)))
+    for sgn in (1.0, -1.0):
+        psi = delta + sgn * phi
+        if not _angle_in_range(psi, ang, slack):
+            continue
+        cp = math.cos(psi)
+        sp = math.sin(psi)
+        bx = ox + wpx * cp + vx * sp  # B(psi) - q0
+        by = oy + wpy * cp + vy * sp
+        bz = oz + wpz * cp + vz * sp
+        mu = (bx * dq[0] + by * dq[1]) / (dq[0] * dq[0] + dq[1] * dq[1])
+        if mu < -slack or mu > 1.0 + slack:
+            continue
+        if mu * dq[2] - bz >= -slack * math.sqrt(lq2):  # the segment point is above the base
+            return True
+    return False
+
+
+@njit(cache=True)
+def _sweep_blocked(pos, s, e, is_pivot, ax, ay, az, ang):
+    """Would the move (old positions ``pos``) pass a strand through another piece of the
+    closed curve (segments and the two closing rays) at any intermediate angle?
+
+    Crankshaft: segments s..e rotate about (r_s, a); the rest is fixed.  Pivot: segments
+    s..N-2 rotate about (r_s, a), the closing ray B (from r_{N-1} along +z, which contains
+    the bead segment) is translated with r_{N-1}; in the frame of the rotating tail the
+    ray rotates about (r_{N-1}, a) by the opposite angle.  Pieces sharing a vertex are
+    not tested (they cannot cross).  The test is symmetric under reversing the move (the
+    reverse move sweeps the same surface), so rejecting blocked moves keeps detailed
+    balance.  Exact up to a tolerance of 1e-9 (in favour of rejection).
+    """
+    n = pos.shape[0] - 1
+    c = pos[s]
+    zdn = np.array([0.0, 0.0, -1.0])
+    zup = np.array([0.0, 0.0, 1.0])
+    last = n - 2 if is_pivot else e
+    # heights and largest distance of the rotating vertices from the axis
+    hmin = np.inf
+    hmax = -np.inf
+    rmax = 0.0
+    for v in range(s, last + 2):
+        rx, ry, rz = pos[v, 0] - c[0], pos[v, 1] - c[1], pos[v, 2] - c[2]
+        h = rx * ax + ry * ay + rz * az
+        hmin = min(hmin, h)
+        hmax = max(hmax, h)
+        rmax = max(rmax, rx * rx + ry * ry + rz * rz - h * h)
+    rmax = math.sqrt(max(rmax, 0.0))
+    tolh = 1e-9 * (abs(hmin) + abs(hmax) + 1.0)
+    dp = np.empty(3)
+    dq = np.empty(3)
+    # fixed pieces: ray A (piece 0), segments 1..N-2 outside the block, ray B (crankshaft)
+    for l in range(0, n):
+        if s <= l <= last:
+            continue
+        if is_pivot and l == n - 1:
+            continue  # ray B moves with the tail (handled below)
+        if l == 0:
+            q0 = pos[1]
+            dq[:] = zdn
+            q_inf = True
+        elif l == n - 1:
+            q0 = pos[n - 1]
+            dq[:] = zup
+            q_inf = True
+        else:
+            q0 = pos[l]
+            for k in range(3):
+                dq[k] = pos[l + 1, k] - pos[l, k]
+            q_inf = False
+            # prune: the segment must reach the block's height range and radius
+            h0 = (q0[0] - c[0]) * ax + (q0[1] - c[1]) * ay + (q0[2] - c[2]) * az
+            h1 = h0 + dq[0] * ax + dq[1] * ay + dq[2] * az
+            if (h0 > hmax + tolh and h1 > hmax + tolh) or (h0 < hmin - tolh and h1 < hmin - tolh):
+                continue
+            # distance from the axis: min over the segment of |perp(q0 - c + mu dq)|
+            px, py, pz = q0[0] - c[0] - h0 * ax, q0[1] - c[1] - h0 * ay, q0[2] - c[2] - h0 * az
+            hd = h1 - h0
+            ex, ey, ez = dq[0] - hd * ax, dq[1] - hd * ay, dq[2] - hd * az
+            ee = ex * ex + ey * ey + ez * ez
+            mu = 0.0 if ee <= 0.0 else min(1.0, max(0.0, -(px * ex + py * ey + pz * ez) / ee))
+            dx, dy, dz = px + mu * ex, py + mu * ey, pz + mu * ez
+            if dx * dx + dy * dy + dz * dz > (rmax * (1.0 + 1e-9) + 1e-9) ** 2:
+                continue
+        for k in range(s, last + 1):
+            if k == l + 1 or k == l - 1:
+                continue  # shares a vertex with piece l
+            for m in range(3):
+                dp[m] = pos[k + 1, m] - pos[k, m]
+            if _rot_hit(pos[k], dp, False, q0, dq, q_inf, c, ax, ay, az, ang):
+                return True
+    if is_pivot:
+        w = np.empty(3)
+        for m in range(3):
+            w[m] = pos[n - 1, m] - c[m]
+        # the translated ray B against the fixed segments 1..s-1
+        for l in range(1, s):
+            for m in range(3):
+                dq[m] = pos[l + 1, m] - pos[l, m]
+            if _trans_ray_hit(c, ax, ay, az, w, ang, pos[l], dq):
+                return True
+        # ray B (rotating about (r_{N-1}, a) by -ang in the tail frame) against the tail
+        # segments s..N-3; if |ang| < pi/2 the ray stays above r_{N-1} in height z
+        ztop = pos[n - 1, 2]
+        for k in range(s, n - 2):
+            if abs(ang) < 0.5 * math.pi and max(pos[k, 2], pos[k + 1, 2]) < ztop - 1e-9:
+                continue
+            for m in range(3):
+                dq[m] = pos[k + 1, m] - pos[k, m]
+            if _rot_hit(pos[n - 1], zup, True, pos[k], dq, False, pos[n - 1], ax, ay, az, -ang):
+                return True
+    return False
+
+
 EV_BLOCK = 8  # segments per bounding-sphere block of the hard-core check
 
 
@@ -434,6 +801,7 @@ def _attempt_move(tang, pos, pos2, wmat, state, counters, rn, params, iparams, b
     n_excl = iparams[0]
     max_span = iparams[1]
     mode = iparams[2]
+    sweep_check = iparams[4] != 0
     zmin = params[10]
     d2min = dia * dia
     reach2 = (b + dia) * (b + dia)
@@ -575,38 +943,45 @@ def _attempt_move(tang, pos, pos2, wmat, state, counters, rn, params, iparams, b
         dwr = dsum / TWO_PI
         wr_new = wr_old + dwr
     else:
-        # Fuller: terms (s-1, s) .. (e, e+1) change
-        for q in range(s - 1, e + 1):
-            if q == s - 1:
-                a0, a1, a2 = tang[q, 0], tang[q, 1], tang[q, 2]
-                o0, o1, o2 = tang[q, 0], tang[q, 1], tang[q, 2]
-            else:
-                a0, a1, a2 = new_t[q - s, 0], new_t[q - s, 1], new_t[q - s, 2]
-                o0, o1, o2 = tang[q, 0], tang[q, 1], tang[q, 2]
-            if q + 1 <= e:
-                b0, b1, b2 = new_t[q + 1 - s, 0], new_t[q + 1 - s, 1], new_t[q + 1 - s, 2]
-            else:
-                b0, b1, b2 = tang[q + 1, 0], tang[q + 1, 1], tang[q + 1, 2]
-            p0, p1_, p2_ = tang[q + 1, 0], tang[q + 1, 1], tang[q + 1, 2]
-            dwr_f += _fuller_term(a0, a1, a2, b0, b1, b2) - _fuller_term(o0, o1, o2, p0, p1_, p2_)
-        dwr_f /= TWO_PI
-        # may the Fuller value have jumped by 2?  Then compute the exact (Gauss) change.
-        near = _fuller_path_may_cross(tang, s, e, ax, ay, az, ang)
-        if near:
-            counters[C_EXACT_FULLER] += 1
-            dsum = 0.0
-            top = e + 1
-            for k in range(s, e + 1):
-                for l in range(0, s):
-                    dsum += _pair_omega(pos2, l, k, n) - _pair_omega(pos, l, k, n)
-                for l in range(top, n):
-                    dsum += _pair_omega(pos2, k, l, n) - _pair_omega(pos, k, l, n)
-            if is_pivot:
-                for l in range(0, s):
-                    dsum += _pair_omega(pos2, l, n - 1, n) - _pair_omega(pos, l, n - 1, n)
-            wr_new = wr_old + dsum / TWO_PI
+        # Fuller's theorem, first with the pole +-a (O(1), see _axis_pole_dwr) ...
+        dwr_a = _axis_pole_dwr(tang, new_t, s, e, ax, ay, az, ang)
+        if dwr_a == dwr_a:
+            counters[C_AXIS_POLE] += 1
+            wr_new = wr_old + dwr_a
         else:
-            wr_new = (state[1] + dwr_f) + 2.0 * state[2]
+            # ... else with the pole z: terms (s-1, s) .. (e, e+1) change
+            for q in range(s - 1, e + 1):
+                if q == s - 1:
+                    a0, a1, a2 = tang[q, 0], tang[q, 1], tang[q, 2]
+                    o0, o1, o2 = tang[q, 0], tang[q, 1], tang[q, 2]
+                else:
+                    a0, a1, a2 = new_t[q - s, 0], new_t[q - s, 1], new_t[q - s, 2]
+                    o0, o1, o2 = tang[q, 0], tang[q, 1], tang[q, 2]
+                if q + 1 <= e:
+                    b0, b1, b2 = new_t[q + 1 - s, 0], new_t[q + 1 - s, 1], new_t[q + 1 - s, 2]
+                else:
+                    b0, b1, b2 = tang[q + 1, 0], tang[q + 1, 1], tang[q + 1, 2]
+                p0, p1_, p2_ = tang[q + 1, 0], tang[q + 1, 1], tang[q + 1, 2]
+                dwr_f += (_fuller_term(a0, a1, a2, b0, b1, b2)
+                          - _fuller_term(o0, o1, o2, p0, p1_, p2_))
+            dwr_f /= TWO_PI
+            # may an arc cross -z (the z-pole value jumps by 2)?  Then the exact change.
+            near = _fuller_path_may_cross(tang, s, e, ax, ay, az, ang)
+            if near:
+                counters[C_EXACT_FULLER] += 1
+                dsum = 0.0
+                top = e + 1
+                for k in range(s, e + 1):
+                    for l in range(0, s):
+                        dsum += _pair_omega(pos2, l, k, n) - _pair_omega(pos, l, k, n)
+                    for l in range(top, n):
+                        dsum += _pair_omega(pos2, k, l, n) - _pair_omega(pos, k, l, n)
+                if is_pivot:
+                    for l in range(0, s):
+                        dsum += _pair_omega(pos2, l, n - 1, n) - _pair_omega(pos, l, n - 1, n)
+                wr_new = wr_old + dsum / TWO_PI
+            else:
+                wr_new = wr_old + dwr_f
         dwr = wr_new - wr_old
     if abs(dwr) > passage:
         counters[C_REJ_PASSAGE] += 1
@@ -620,6 +995,11 @@ def _attempt_move(tang, pos, pos2, wmat, state, counters, rn, params, iparams, b
         accept = _hard_core_ok(pos2, s, e, is_pivot, n_excl, d2min, reach2, dia, blk)
         if not accept:
             counters[C_REJ_EV] += 1
+    if accept and sweep_check:
+        # no strand may pass through another during the move (topology conserved)
+        if _sweep_blocked(pos, s, e, is_pivot, ax, ay, az, ang):
+            accept = False
+            counters[C_REJ_SWEPT] += 1
     if accept:
         for q in range(s, e + 1):
             for c in range(3):
@@ -631,9 +1011,6 @@ def _attempt_move(tang, pos, pos2, wmat, state, counters, rn, params, iparams, b
             for t in range(nbuf):
                 wmat[buf_k[t], buf_l[t]] = buf_v[t]
                 wmat[buf_l[t], buf_k[t]] = buf_v[t]
-        else:
-            state[1] += dwr_f
-            state[2] = float(round((wr_new - state[1]) / 2.0))
         state[0] = wr_new
         if is_pivot:
             counters[C_ACC_PIVOT] += 1
@@ -652,11 +1029,12 @@ def _mc_chunk(
 ):
     """Run ``rand.shape[0]`` Metropolis moves in place.
 
-    state   : float64[3]: [Wr (turns), Fuller writhe (turns), even offset (Fuller mode)]
+    state   : float64[3]: [Wr (turns), reserved, reserved]
     params  : float64[11]: b, Kb/(b kT), F/kT, 2 pi^2 Kt/(L kT), dLk (turns), d,
               crankshaft max angle, pivot max angle, pivot fraction, passage threshold
               (turns; inf = no check), lowest allowed vertex z (0 or -inf)
-    iparams : int64[4]: n_excl, max_span, writhe mode (0 Gauss, 1 Fuller), sample_every
+    iparams : int64[5]: n_excl, max_span, writhe mode (0 Gauss, 1 Fuller), sample_every,
+              strand-passage sweep test (1 on, 0 off)
     move0   : number of moves done before this chunk; a sample (z_end, Wr) is taken
               after every move that brings the total to a multiple of sample_every and
               written to out[total // sample_every - (move0 // sample_every + 1)].

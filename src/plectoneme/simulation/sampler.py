@@ -38,7 +38,7 @@ from . import kernels as _k
 from .model import ChainModel, straight_chain
 from .statistics import equilibration_z, mean_and_error
 
-CHECKPOINT_VERSION = 1
+CHECKPOINT_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -215,9 +215,6 @@ class _State:
             wr = _k._fill_writhe_matrix(self.pos, self.wmat)
         else:
             wr = _k._writhe_gauss(self.pos)
-            wf = _k._writhe_fuller(self.tang)
-            self.state[1] = wf
-            self.state[2] = float(round((wr - wf) / 2.0))
         if not first:
             self.max_drift = max(self.max_drift, abs(wr - self.state[0]))
         self.state[0] = wr
@@ -317,7 +314,8 @@ def simulate(
         0.0 if model.surface else -np.inf,
     ])
     iparams = np.array([model.n_excluded_neighbours, moves.max_span,
-                        0 if model.writhe == "gauss" else 1, every], dtype=np.int64)
+                        0 if model.writhe == "gauss" else 1, every,
+                        0 if moves.passage_threshold is None else 1], dtype=np.int64)
     iparams_gauss = iparams.copy()
     iparams_gauss[2] = 0
     fuller_guard = model.writhe == "fuller"
@@ -412,9 +410,6 @@ def simulate(
                         _k._mc_chunk(st.tang, st.pos, pos2, wm, st.state, st.counters,
                                      rand[start:c], params, iparams_gauss, m0, oz, ow, buf_k,
                                      buf_l, buf_v, new_t, blk)
-                        wf = _k._writhe_fuller(st.tang)
-                        st.state[1] = wf
-                        st.state[2] = float(round((st.state[0] - wf) / 2.0))
                         st.fuller_redos += 1
                     start = c
                 if snap_done < snapshots and done + c == snap_targets[snap_done]:
@@ -456,6 +451,8 @@ def _analyse(model, moves, steps, equilibrate, seed, done, total, z_all, wr_all,
         "rejected_excluded_volume": int(c[_k.C_REJ_EV]),
         "rejected_surface": int(c[_k.C_REJ_SURFACE]),
         "rejected_strand_passage": int(c[_k.C_REJ_PASSAGE]),
+        "rejected_swept_passage": int(c[_k.C_REJ_SWEPT]),
+        "axis_pole_fuller_moves": int(c[_k.C_AXIS_POLE]),
         "exact_fuller_fallbacks": int(c[_k.C_EXACT_FULLER]),
         "max_writhe_drift_turns": float(st.max_drift),
         "fuller_blocks_redone_exactly": int(st.fuller_redos),
