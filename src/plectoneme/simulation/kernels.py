@@ -624,6 +624,43 @@ def _trans_ray_hit(c, ux, uy, uz, w, ang, q0, dq):
 
 
 @njit(cache=True)
+def _axis_interval(p0, dq, is_ray, c, ax, ay, az, out):
+    """Height range (along a) and distance-from-axis range of the segment p0 + mu dq,
+    mu in [0, 1] (or the ray, mu >= 0), for the axis through c along the unit a.
+    out = [h_lo, h_hi, rho_lo, rho_hi] (rho_lo exact, rho_hi at the ends or inf)."""
+    rx, ry, rz = p0[0] - c[0], p0[1] - c[1], p0[2] - c[2]
+    h0 = rx * ax + ry * ay + rz * az
+    hd = dq[0] * ax + dq[1] * ay + dq[2] * az
+    px, py, pz = rx - h0 * ax, ry - h0 * ay, rz - h0 * az
+    ex, ey, ez = dq[0] - hd * ax, dq[1] - hd * ay, dq[2] - hd * az
+    ee = ex * ex + ey * ey + ez * ez
+    mu = 0.0 if ee <= 0.0 else max(0.0, -(px * ex + py * ey + pz * ez) / ee)
+    if not is_ray:
+        mu = min(1.0, mu)
+    dx, dy, dz = px + mu * ex, py + mu * ey, pz + mu * ez
+    out[2] = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if is_ray:
+        out[0] = -np.inf if hd < 0.0 else h0
+        out[1] = np.inf if hd > 0.0 else h0
+        out[3] = np.inf
+    else:
+        out[0] = min(h0, h0 + hd)
+        out[1] = max(h0, h0 + hd)
+        r0 = px * px + py * py + pz * pz
+        r1 = (px + ex) ** 2 + (py + ey) ** 2 + (pz + ez) ** 2
+        out[3] = math.sqrt(max(r0, r1))
+
+
+@njit(cache=True)
+def _intervals_overlap(a, b, tol):
+    return (a[0] <= b[1] + tol and b[0] <= a[1] + tol and a[2] <= b[3] + tol
+            and b[2] <= a[3] + tol)
+
+
+SWEEP_BLOCK = 8  # rotating segments per block of the strand-passage pruning
+
+
+@njit(cache=True)
 def _sweep_blocked(pos, s, e, is_pivot, ax, ay, az, ang):
     """Would the move (old positions ``pos``) pass a strand through another piece of the
     closed curve (segments and the two closing rays) at any intermediate angle?
@@ -631,76 +668,134 @@ def _sweep_blocked(pos, s, e, is_pivot, ax, ay, az, ang):
     Crankshaft: segments s..e rotate about (r_s, a); the rest is fixed.  Pivot: segments
     s..N-2 rotate about (r_s, a), the closing ray B (from r_{N-1} along +z, which contains
     the bead segment) is translated with r_{N-1}; in the frame of the rotating tail the
-    ray rotates about (r_{N-1}, a) by the opposite angle.  Pieces sharing a vertex are
-    not tested (they cannot cross).  The test is symmetric under reversing the move (the
-    reverse move sweeps the same surface), so rejecting blocked moves keeps detailed
-    balance.  Exact up to a tolerance of 1e-9 (in favour of rejection).
+    ray rotates about (r_{N-1}, a) by the opposite angle.  Pairs of pieces sharing a
+    vertex are not tested (they cannot cross).  The test is symmetric under reversing
+    the move (the reverse move sweeps the same surface), so rejecting blocked moves
+    keeps detailed balance.  Exact up to a tolerance of 1e-9 (in favour of rejection).
+
+    Pruning (exact): a rotating and a fixed piece can meet only if their ranges of
+    height along the axis and of distance from it overlap; the rotating segments are
+    grouped in blocks of SWEEP_BLOCK with the union of their ranges.
     """
     n = pos.shape[0] - 1
     c = pos[s]
-    zdn = np.array([0.0, 0.0, -1.0])
     zup = np.array([0.0, 0.0, 1.0])
     last = n - 2 if is_pivot else e
-    # heights and largest distance of the rotating vertices from the axis
-    hmin = np.inf
-    hmax = -np.inf
-    rmax = 0.0
-    for v in range(s, last + 2):
-        rx, ry, rz = pos[v, 0] - c[0], pos[v, 1] - c[1], pos[v, 2] - c[2]
-        h = rx * ax + ry * ay + rz * az
-        hmin = min(hmin, h)
-        hmax = max(hmax, h)
-        rmax = max(rmax, rx * rx + ry * ry + rz * rz - h * h)
-    rmax = math.sqrt(max(rmax, 0.0))
-    tolh = 1e-9 * (abs(hmin) + abs(hmax) + 1.0)
+    nm = last - s + 1
+    nblk = (nm + SWEEP_BLOCK - 1) // SWEEP_BLOCK
+    seg = np.empty((nm, 4))
+    blk = np.empty((nblk, 4))
     dp = np.empty(3)
     dq = np.empty(3)
-    # fixed pieces: ray A (piece 0), segments 1..N-2 outside the block, ray B (crankshaft)
-    for l in range(0, n):
-        if s <= l <= last:
-            continue
-        if is_pivot and l == n - 1:
-            continue  # ray B moves with the tail (handled below)
-        if l == 0:
-            q0 = pos[1]
-            dq[:] = zdn
-            q_inf = True
-        elif l == n - 1:
-            q0 = pos[n - 1]
-            dq[:] = zup
-            q_inf = True
-        else:
-            q0 = pos[l]
-            for k in range(3):
-                dq[k] = pos[l + 1, k] - pos[l, k]
-            q_inf = False
-            # prune: the segment must reach the block's height range and radius
-            h0 = (q0[0] - c[0]) * ax + (q0[1] - c[1]) * ay + (q0[2] - c[2]) * az
-            h1 = h0 + dq[0] * ax + dq[1] * ay + dq[2] * az
-            if (h0 > hmax + tolh and h1 > hmax + tolh) or (h0 < hmin - tolh and h1 < hmin - tolh):
+    scale = 0.0
+    for k in range(s, last + 1):
+        for m in range(3):
+            dp[m] = pos[k + 1, m] - pos[k, m]
+        _axis_interval(pos[k], dp, False, c, ax, ay, az, seg[k - s])
+        scale = max(scale, abs(seg[k - s, 0]), abs(seg[k - s, 1]), seg[k - s, 3])
+    for bb in range(nblk):
+        k0 = bb * SWEEP_BLOCK
+        k1 = min(k0 + SWEEP_BLOCK, nm)
+        blk[bb, 0] = np.inf
+        blk[bb, 1] = -np.inf
+        blk[bb, 2] = np.inf
+        blk[bb, 3] = 0.0
+        for q in range(k0, k1):
+            blk[bb, 0] = min(blk[bb, 0], seg[q, 0])
+            blk[bb, 1] = max(blk[bb, 1], seg[q, 1])
+            blk[bb, 2] = min(blk[bb, 2], seg[q, 2])
+            blk[bb, 3] = max(blk[bb, 3], seg[q, 3])
+    tol = 1e-9 * (scale + 1.0)
+    fx = np.empty(4)
+    sph = np.empty(4)
+    # fixed pieces: ray A (piece 0), segments 1..N-2 outside the block, ray B
+    # (crankshaft); segments in blocks of SWEEP_BLOCK, each first bounded by the sphere
+    # around its vertices (height range h_c +- R, distance range rho_c -+ R)
+    nfb = (n + SWEEP_BLOCK - 1) // SWEEP_BLOCK
+    for fb in range(nfb):
+        l0 = fb * SWEEP_BLOCK
+        l1 = min(l0 + SWEEP_BLOCK, n)  # pieces l0 .. l1-1
+        if l0 > 0 and l1 < n:
+            if s <= l0 and l1 - 1 <= last:
+                continue  # all rotating
+            mx = 0.0
+            my = 0.0
+            mz = 0.0
+            for v in range(l0, l1 + 1):
+                mx += pos[v, 0]
+                my += pos[v, 1]
+                mz += pos[v, 2]
+            inv = 1.0 / (l1 - l0 + 1)
+            mx *= inv
+            my *= inv
+            mz *= inv
+            rad = 0.0
+            for v in range(l0, l1 + 1):
+                rad = max(rad, (pos[v, 0] - mx) ** 2 + (pos[v, 1] - my) ** 2
+                          + (pos[v, 2] - mz) ** 2)
+            rad = math.sqrt(rad)
+            hc = (mx - c[0]) * ax + (my - c[1]) * ay + (mz - c[2]) * az
+            rc = math.sqrt(max(0.0, (mx - c[0]) ** 2 + (my - c[1]) ** 2 + (mz - c[2]) ** 2
+                               - hc * hc))
+            sph[0] = hc - rad
+            sph[1] = hc + rad
+            sph[2] = max(0.0, rc - rad)
+            sph[3] = rc + rad
+            near = False
+            for bb in range(nblk):
+                if _intervals_overlap(blk[bb], sph, tol):
+                    near = True
+                    break
+            if not near:
                 continue
-            # distance from the axis: min over the segment of |perp(q0 - c + mu dq)|
-            px, py, pz = q0[0] - c[0] - h0 * ax, q0[1] - c[1] - h0 * ay, q0[2] - c[2] - h0 * az
-            hd = h1 - h0
-            ex, ey, ez = dq[0] - hd * ax, dq[1] - hd * ay, dq[2] - hd * az
-            ee = ex * ex + ey * ey + ez * ez
-            mu = 0.0 if ee <= 0.0 else min(1.0, max(0.0, -(px * ex + py * ey + pz * ez) / ee))
-            dx, dy, dz = px + mu * ex, py + mu * ey, pz + mu * ez
-            if dx * dx + dy * dy + dz * dz > (rmax * (1.0 + 1e-9) + 1e-9) ** 2:
+        for l in range(l0, l1):
+            if s <= l <= last:
                 continue
-        for k in range(s, last + 1):
-            if k == l + 1 or k == l - 1:
-                continue  # shares a vertex with piece l
-            for m in range(3):
-                dp[m] = pos[k + 1, m] - pos[k, m]
-            if _rot_hit(pos[k], dp, False, q0, dq, q_inf, c, ax, ay, az, ang):
-                return True
+            if is_pivot and l == n - 1:
+                continue  # ray B moves with the tail (handled below)
+            if l == 0:
+                q0 = pos[1]
+                dq[0] = 0.0
+                dq[1] = 0.0
+                dq[2] = -1.0
+                q_inf = True
+            elif l == n - 1:
+                q0 = pos[n - 1]
+                dq[0] = 0.0
+                dq[1] = 0.0
+                dq[2] = 1.0
+                q_inf = True
+            else:
+                q0 = pos[l]
+                for m in range(3):
+                    dq[m] = pos[l + 1, m] - pos[l, m]
+                q_inf = False
+            _axis_interval(q0, dq, q_inf, c, ax, ay, az, fx)
+            for bb in range(nblk):
+                if not _intervals_overlap(blk[bb], fx, tol):
+                    continue
+                for q in range(bb * SWEEP_BLOCK, min(bb * SWEEP_BLOCK + SWEEP_BLOCK, nm)):
+                    k = s + q
+                    if k == l + 1 or k == l - 1:
+                        continue  # shares a vertex with piece l
+                    if not _intervals_overlap(seg[q], fx, tol):
+                        continue
+                    for m in range(3):
+                        dp[m] = pos[k + 1, m] - pos[k, m]
+                    if _rot_hit(pos[k], dp, False, q0, dq, q_inf, c, ax, ay, az, ang):
+                        return True
     if is_pivot:
         w = np.empty(3)
         for m in range(3):
             w[m] = pos[n - 1, m] - c[m]
-        # the translated ray B against the fixed segments 1..s-1
+        # the translated ray B against the fixed segments 1..s-1; its base never gets
+        # lower than c_z + (w.a) a_z - |w_perp|
+        wu = w[0] * ax + w[1] * ay + w[2] * az
+        wp = math.sqrt(max(0.0, w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - wu * wu))
+        zlow = c[2] + wu * az - wp - tol
         for l in range(1, s):
+            if max(pos[l, 2], pos[l + 1, 2]) < zlow:
+                continue
             for m in range(3):
                 dq[m] = pos[l + 1, m] - pos[l, m]
             if _trans_ray_hit(c, ax, ay, az, w, ang, pos[l], dq):
@@ -709,14 +804,13 @@ def _sweep_blocked(pos, s, e, is_pivot, ax, ay, az, ang):
         # segments s..N-3; if |ang| < pi/2 the ray stays above r_{N-1} in height z
         ztop = pos[n - 1, 2]
         for k in range(s, n - 2):
-            if abs(ang) < 0.5 * math.pi and max(pos[k, 2], pos[k + 1, 2]) < ztop - 1e-9:
+            if abs(ang) < 0.5 * math.pi and max(pos[k, 2], pos[k + 1, 2]) < ztop - tol:
                 continue
             for m in range(3):
                 dq[m] = pos[k + 1, m] - pos[k, m]
             if _rot_hit(pos[n - 1], zup, True, pos[k], dq, False, pos[n - 1], ax, ay, az, -ang):
                 return True
     return False
-
 
 EV_BLOCK = 8  # segments per bounding-sphere block of the hard-core check
 
