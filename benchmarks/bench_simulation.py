@@ -4,14 +4,16 @@
 
 Measures, at L = 750 nm, F = 2 pN, dLk = 10 turns (a buckled, plectonemic point):
 
-1. attempted moves per second of both writhe methods ("fuller": Fuller increments with
-   exact fallbacks; "gauss": exact incremental double sum), after numba compilation;
+1. attempted moves per second of both writhe methods ("fuller": O(1) Fuller increments
+   with the pole on the rotation axis, z-pole and exact fallbacks; "gauss": exact
+   incremental double sum), after numba compilation, in the buckled state: from a
+   configuration equilibrated for --equilibrate moves (the time of that is reported too);
 2. wall time (and moves) until the standard error of the extension reaches
-   --target-sem nm (default 5), running the chain (--method, default gauss, which is
-   the faster one in the plectonemic regime, where the Fuller mode redoes most blocks
-   exactly) in slices of 100k moves (checkpoint/resume) and stopping when the error,
-   estimated from the integrated autocorrelation time, is below the target and
-   reliable (>= 50 tau_int samples), or when --max-time seconds have passed.
+   --target-sem nm (default 5), running the chain from the straight start (--method,
+   default fuller; --equilibrate moves discarded) in slices of 100k moves
+   (checkpoint/resume) and stopping when the error, estimated from the integrated
+   autocorrelation time, is below the target and reliable (>= 50 tau_int samples), or
+   when --max-time seconds have passed.
 """
 
 from __future__ import annotations
@@ -30,12 +32,19 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 from plectoneme.simulation import ChainModel, simulate  # noqa: E402
 
 
-def moves_per_second(method: str, moves: int) -> float:
+def moves_per_second(method: str, moves: int, initial=None) -> float:
     model = ChainModel(force=2.0, turns=10.0, length=750.0, writhe=method)
-    simulate(model, 2000, seed=0)  # compile / warm the cache
+    simulate(model, 2000, seed=0, progress=False)  # compile / warm the cache
     t = time.perf_counter()
-    simulate(model, moves, equilibrate=0, seed=1)
+    simulate(model, moves, equilibrate=0, seed=1, initial=initial, progress=False)
     return moves / (time.perf_counter() - t)
+
+
+def buckled_configuration(moves: int):
+    model = ChainModel(force=2.0, turns=10.0, length=750.0)
+    t = time.perf_counter()
+    r = simulate(model, moves, equilibrate=0, seed=2, progress=False)
+    return r.final_positions, time.perf_counter() - t, r.extension_samples[-1]
 
 
 def time_to_sem(target: float, equilibrate: int, slice_chunks: int, max_moves: int,
@@ -46,7 +55,7 @@ def time_to_sem(target: float, equilibrate: int, slice_chunks: int, max_moves: i
         t0 = time.perf_counter()
         while True:
             r = simulate(model, max_moves, equilibrate=equilibrate, seed=3, checkpoint=ck,
-                         checkpoint_interval=1e9, max_chunks=slice_chunks)
+                         checkpoint_interval=1e9, max_chunks=slice_chunks, progress=False)
             el = time.perf_counter() - t0
             ok = bool(r.diagnostics.get("errors_reliable", False)) and bool(
                 r.extension_sem_nm <= target)
@@ -68,21 +77,26 @@ def main(argv=None) -> int:
     ap.add_argument("--json", default=None, help="write results to this JSON file")
     ap.add_argument("--target-sem", type=float, default=5.0, help="target SEM of z (nm)")
     ap.add_argument("--quick", action="store_true", help="short move-rate runs only")
-    ap.add_argument("--method", default="gauss", choices=("gauss", "fuller"),
-                    help="writhe method of the time-to-SEM run (default gauss)")
+    ap.add_argument("--method", default="fuller", choices=("gauss", "fuller"),
+                    help="writhe method of the time-to-SEM run (default fuller)")
     ap.add_argument("--max-time", type=float, default=3600.0, help="cap of the SEM run (s)")
-    ap.add_argument("--equilibrate", type=int, default=300_000, help="moves discarded")
+    ap.add_argument("--equilibrate", type=int, default=1_000_000, help="moves discarded")
     args = ap.parse_args(argv)
     res = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
            "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
            "cores": os.cpu_count(), "python": platform.python_version(),
            "point": {"length_nm": 750.0, "force_pN": 2.0, "turns": 10.0, "b_nm": 3.0,
                      "diameter_nm": 4.0}}
-    n_rate = 20000 if args.quick else 100000
-    for method in ("fuller", "gauss"):
-        mv = moves_per_second(method, n_rate)
+    n_eq = 200_000 if args.quick else args.equilibrate
+    pos, t_eq, z_last = buckled_configuration(n_eq)
+    res["buckled_start"] = {"moves": n_eq, "wall_time_s": t_eq, "z_end_nm": float(z_last)}
+    print(f"buckled start: {n_eq} moves in {t_eq:.1f} s, z = {z_last:.1f} nm", flush=True)
+    for method, n_rate in (("fuller", 50_000 if args.quick else 500_000),
+                           ("gauss", 5_000 if args.quick else 20_000)):
+        mv = moves_per_second(method, n_rate, initial=pos)
         res[f"moves_per_s_{method}"] = mv
-        print(f"{method:>6}: {mv:10.0f} moves/s", flush=True)
+        print(f"{method:>6}: {mv:10.0f} moves/s ({n_rate} moves from the buckled start)",
+              flush=True)
     if not args.quick:
         print(f"time to SEM(z) <= {args.target_sem} nm ({args.method}):")
         t = time_to_sem(args.target_sem, equilibrate=args.equilibrate, slice_chunks=5,

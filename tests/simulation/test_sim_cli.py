@@ -119,3 +119,42 @@ def test_turns_accept_a_space_separated_list_like_curve():
     args = parser.parse_args(["simulate", "--force", "2", "--turns", "1", "2.5", "--steps",
                               "100", "--out", "x"])
     assert args.turns == ["1", "2.5"]
+
+
+def test_simulate_plot_against_models_at_the_same_parameters(tmp_path, capsys):
+    from plectoneme.models import get_model
+
+    out = tmp_path / "out"
+    fig = tmp_path / "fig" / "hat.png"
+    argv = ["simulate", "--force", "2", "--turns", "0", "3", "--length", "60", "--steps", "2000",
+            "--seed", "1", "--out", str(out), "--workers", "1", "--no-progress",
+            "--bend-modulus", "180", "--plot", str(fig)]
+    assert run_cli(argv) == 0
+    capsys.readouterr()
+    assert fig.exists() and fig.stat().st_size > 10_000
+    with (tmp_path / "fig" / "hat_models.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert {r["model"] for r in rows} == {"purohit2008 (free energy)",
+                                          "purohit2008 (constant torque)", "marko2007"}
+    marko = [r for r in rows if r["model"] == "marko2007"]
+    ref = get_model("marko2007").curve(2.0, [0.0, 3.0], {"length": 60.0, "bend_modulus": 180.0})
+    assert [float(r["extension_nm"]) for r in marko] == pytest.approx(list(ref.extension_nm))
+
+
+@pytest.mark.parametrize("extra, msg", [(["--force", "1", "2"], "one force"),
+                                        (["--plot", "x.txt"], "png")])
+def test_simulate_plot_rejects_bad_requests(tmp_path, capsys, extra, msg):
+    argv = ["simulate", "--force", "2", "--turns", "0", "--length", "60", "--steps", "100",
+            "--out", str(tmp_path / "o"), "--plot", str(tmp_path / "a.png")] + extra
+    assert run_cli(argv) == 2
+    assert msg in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
+def test_python_dash_m_runs_the_cli():
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "plectoneme", "simulate", "--help"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and "--plot" in r.stdout

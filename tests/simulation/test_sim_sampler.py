@@ -28,7 +28,8 @@ def _raw_run(model, moves, n_moves, seed=0):
                        mv.pivot_fraction, mv.passage_threshold, 0.0])
     ip = np.array([model.n_excluded_neighbours, mv.max_span,
                    0 if model.writhe == "gauss" else 1, 10**9,
-                   0 if mv.passage_threshold is None else 1], dtype=np.int64)
+                   0 if mv.passage_threshold is None else 1,
+                   1 if model.bead_wall else 0], dtype=np.int64)
     n = model.n
     rand = np.random.default_rng(seed).random((n_moves, 6))
     K._mc_chunk(st.tang, st.pos, st.pos.copy(), st.wmat, st.state, st.counters, rand, params,
@@ -79,10 +80,25 @@ def test_constraints_hold_after_moves():
     assert np.array_equal(st.tang[-1], [0.0, 0.0, 1.0])
     assert np.allclose(t[-1], [0, 0, 1], atol=1e-12)
     assert np.all(st.pos[1:, 2] > 0.0)
+    assert np.all(st.pos[:-1, 2] < st.pos[-1, 2])  # the bead wall
     assert K._min_nonlocal_distance(st.pos, model.n_excluded_neighbours) >= 4.0
     # enough accepted moves for the checks above to mean something (a collapsed, writhed
     # chain at 0.2 pN: most moves are refused by the hard core or as strand passages)
     assert st.counters[K.C_ACC_CRANK] > 500 and st.counters[K.C_ACC_PIVOT] > 500
+
+
+@pytest.mark.parametrize("wall", [True, False])
+def test_bead_wall_keeps_the_chain_below_the_bead(wall):
+    """At 10 turns and 2 pN a 150 nm chain writhes strongly; without the wall it climbs
+    above its attachment to the bead (and winds around the closing ray), with it never."""
+    model = ChainModel(force=2.0, turns=10.0, length=150.0, bead_wall=wall)
+    r = simulate(model, 40000, equilibrate=0, seed=5, moves=MoveSettings(sample_every=100))
+    pos = r.final_positions
+    above = int(np.sum(pos[:-1, 2] >= pos[-1, 2]))
+    if wall:
+        assert above == 0 and not model.energy_terms(pos)["overlap"]
+    else:
+        assert above > 0 and ChainModel(force=2.0, length=150.0).energy_terms(pos)["overlap"]
 
 
 def test_same_seed_same_results_and_different_seed_differs():
@@ -147,7 +163,7 @@ def test_detailed_balance_short_chain_against_transfer_matrix(pivot_fraction):
     distribution.  Crankshaft moves alone are not ergodic (they never move
     r_{N-1}), so pivot-only and mixed move sets are tested."""
     model = ChainModel(force=0.4, turns=0.0, length=36.0, twist_modulus=1e-9, diameter=0.0,
-                       bend_modulus=40.0, surface=False)
+                       bend_modulus=40.0, surface=False, bead_wall=False)
     r = simulate(model, 1200000, seed=5, moves=MoveSettings(
         pivot_fraction=pivot_fraction, sample_every=4, passage_threshold=None))
     exact = discrete_wlc_extension(0.4, 12, 3.0, 40.0)

@@ -13,6 +13,7 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 
 from ..errors import ParameterError, PlectonemeError
 from ..params import check_int, check_positive
@@ -52,8 +53,16 @@ def add_simulate_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="Dask distributed scheduler address (e.g. tcp://host:8786)")
     p.add_argument("--snapshots", default="0", help="XYZ snapshots per point (default 0)")
+    p.add_argument("--no-bead-wall", action="store_true",
+                   help="let the chain rise above the bead's attachment point (default: the "
+                        "bead is a wall at the end's height z_N)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
+    p.add_argument("--plot", default=None, metavar="FILE",
+                   help="draw the simulated hat curve against purohit2008 (both closures) "
+                        "and marko2007 at the same parameters (one force; .png/.pdf/.svg); "
+                        "the model numbers at the simulated turns go to FILE's stem + "
+                        "'_models.csv'")
     p.set_defaults(func=run_simulate)
     return p
 
@@ -83,6 +92,20 @@ def _clean(v):
     return v
 
 
+def _plot(points, path: Path, opts: dict) -> None:
+    import csv
+
+    from .plotting import compare_with_models
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    shared = {k: opts[k] for k in ("bend_modulus", "twist_modulus", "temperature")}
+    _, rows = compare_with_models(points, path, length=opts["length"], params=shared)
+    with open(path.with_name(path.stem + "_models.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["model", "turns", "extension_nm", "torque_pNnm"])
+        w.writeheader()
+        w.writerows(rows)
+
+
 def run_simulate(args) -> int:
     """Run the ``simulate`` subcommand; returns the exit code."""
     from .model import ChainModel, n_segments
@@ -106,8 +129,14 @@ def run_simulate(args) -> int:
             twist_modulus=_parse_float("twist_modulus", args.twist_modulus),
             temperature=_parse_float("temperature", args.temperature),
             diameter=_parse_float("diameter", args.diameter), writhe=args.writhe,
+            bead_wall=not args.no_bead_wall,
         )
         ChainModel(force=forces[0], turns=turns[0], **opts)  # validate before any work
+        if args.plot is not None:
+            if len(forces) != 1:
+                raise ParameterError(f"--plot draws one force; got {len(forces)} forces")
+            if Path(args.plot).suffix.lower() not in (".png", ".pdf", ".svg"):
+                raise ParameterError(f"--plot must end in .png, .pdf or .svg, got {args.plot!r}")
         progress = (not args.no_progress) and sys.stderr.isatty()
         points = run_sweep(forces, turns, steps=steps, out=args.out, equilibrate=equil,
                            seed=seed, model_options=opts, workers=workers,
@@ -118,6 +147,8 @@ def run_simulate(args) -> int:
     except PlectonemeError as exc:  # pragma: no cover - sampler failures
         print(f"plectoneme simulate: error: {exc}", file=sys.stderr)
         return 1
+    if args.plot is not None:
+        _plot(points, Path(args.plot), opts)
     if args.json:
         params = dict(opts, forces_pN=forces, turns=turns, steps=steps,
                       equilibrate=steps // 10 if equil is None else equil, seed=seed,

@@ -896,6 +896,7 @@ def _attempt_move(tang, pos, pos2, wmat, state, counters, rn, params, iparams, b
     max_span = iparams[1]
     mode = iparams[2]
     sweep_check = iparams[4] != 0
+    bead_wall = iparams[5] != 0
     zmin = params[10]
     d2min = dia * dia
     reach2 = (b + dia) * (b + dia)
@@ -989,6 +990,18 @@ def _attempt_move(tang, pos, pos2, wmat, state, counters, rn, params, iparams, b
         # r_j is fixed by construction; keep it bit-exact
         for c in range(3):
             pos2[e + 1, c] = pos[e + 1, c]
+    if ok and bead_wall:
+        # the bead: every vertex r_0 .. r_{N-1} below the end z_N
+        ztop = pos2[n, 2]
+        for q in range(s + 1, e + 2):
+            if pos2[q, 2] >= ztop:
+                ok = False
+                break
+        if ok and is_pivot and ztop < pos[n, 2]:
+            for q in range(1, s + 1):
+                if pos2[q, 2] >= ztop:
+                    ok = False
+                    break
     if not ok:
         counters[C_REJ_SURFACE] += 1
         for q in range(s + 1, vlast + 1):
@@ -1127,8 +1140,8 @@ def _mc_chunk(
     params  : float64[11]: b, Kb/(b kT), F/kT, 2 pi^2 Kt/(L kT), dLk (turns), d,
               crankshaft max angle, pivot max angle, pivot fraction, passage threshold
               (turns; inf = no check), lowest allowed vertex z (0 or -inf)
-    iparams : int64[5]: n_excl, max_span, writhe mode (0 Gauss, 1 Fuller), sample_every,
-              strand-passage sweep test (1 on, 0 off)
+    iparams : int64[6]: n_excl, max_span, writhe mode (0 Gauss, 1 Fuller), sample_every,
+              strand-passage sweep test (1 on, 0 off), bead wall z < z_N (1 on, 0 off)
     move0   : number of moves done before this chunk; a sample (z_end, Wr) is taken
               after every move that brings the total to a multiple of sample_every and
               written to out[total // sample_every - (move0 // sample_every + 1)].

@@ -78,6 +78,11 @@ class ChainModel:
         "gauss" (exact Klenin-Langowski double sum, incremental O(kN) per move).
     surface : keep all vertices r_1 .. r_N at z > 0 (the impenetrable surface;
         default True; False only for tests of the move set against the phantom chain).
+    bead_wall : keep all vertices r_0 .. r_{N-1} below the end, z < z_N (the bead: a
+        magnetic bead of radius 0.5-1.5 um is a wall on the scale of a plectoneme, so the
+        chain can neither climb above its attachment point nor wind around the closing
+        ray; default True. False is the model without a bead, in which the chain does
+        climb above z_N and wind around the ray at 10-11 turns, 2 pN).
     """
 
     force: float
@@ -90,6 +95,7 @@ class ChainModel:
     diameter: float = 4.0
     writhe: str = "fuller"
     surface: bool = True
+    bead_wall: bool = True
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -108,6 +114,8 @@ class ChainModel:
             )
         if not isinstance(self.surface, bool):
             raise ParameterError(f"surface must be True or False, got {self.surface!r}")
+        if not isinstance(self.bead_wall, bool):
+            raise ParameterError(f"bead_wall must be True or False, got {self.bead_wall!r}")
         if self.writhe not in WRITHE_METHODS:
             raise ParameterError(f"writhe must be one of {WRITHE_METHODS}, got {self.writhe!r}")
         n_segments(self.length, self.segment_length)
@@ -145,8 +153,9 @@ class ChainModel:
     def energy_terms(self, pos: np.ndarray) -> dict[str, float]:
         """Energy terms (pN nm) of a configuration given by its vertices (N+1, 3).
 
-        Returns bending, twist, force, total and ``overlap`` (True if the hard core
-        or the surface z > 0 is violated, i.e. the energy is infinite).
+        Returns bending, twist, force, total and ``overlap`` (True if the hard core,
+        the surface z > 0 or the bead wall z < z_N is violated, i.e. the energy is
+        infinite).
         """
         pos = check_configuration(pos, self)
         t = np.diff(pos, axis=0) / self.segment_length
@@ -156,6 +165,7 @@ class ChainModel:
         e_tw = self.twist_coefficient() * (self.turns - wr) ** 2
         e_f = -self.force * float(pos[-1, 2])
         overlap = bool(self.surface and np.any(pos[1:, 2] <= 0.0))
+        overlap = overlap or bool(self.bead_wall and np.any(pos[:-1, 2] >= pos[-1, 2]))
         if self.diameter > 0:
             dmin = _k._min_nonlocal_distance(pos, self.n_excluded_neighbours)
             overlap = overlap or dmin < self.diameter

@@ -109,10 +109,13 @@ def read_points_csv(path) -> list[dict]:
     return rows
 
 
-def compare_with_models(points, path=None, *, length: float = 750.0):
+def compare_with_models(points, path=None, *, length: float = 750.0,
+                        params: dict | None = None):
     """The simulated hat curve against purohit2008 (both closures) and marko2007.
 
-    Model curves at the simulation's force, length and default moduli (issue #6, item 4).
+    Model curves at the simulation's force and length; ``params`` may give the other
+    shared model parameters (bend_modulus, twist_modulus, temperature), default the
+    models' defaults (issue #6, item 4).
     Returns (figure, rows) where rows hold the model numbers at the simulated turns.
     """
     from ..models import get_model
@@ -126,9 +129,10 @@ def compare_with_models(points, path=None, *, length: float = 750.0):
                          ("purohit2008 (constant torque)",
                           get_model("purohit2008", closure="constant-torque")),
                          ("marko2007", get_model("marko2007"))):
-        c = model.curve(force, dense, {"length": length})
+        mp = dict(params or {}, length=length)
+        c = model.curve(force, dense, mp)
         curves[label] = (dense, c.extension_nm, c.torque_pNnm)
-        at = model.curve(force, turns, {"length": length})
+        at = model.curve(force, turns, mp)
         for i, n in enumerate(turns):
             rows.append({"model": label, "turns": float(n), "extension_nm": float(at.extension_nm[i]),
                          "torque_pNnm": float(at.torque_pNnm[i])})

@@ -315,7 +315,8 @@ def simulate(
     ])
     iparams = np.array([model.n_excluded_neighbours, moves.max_span,
                         0 if model.writhe == "gauss" else 1, every,
-                        0 if moves.passage_threshold is None else 1], dtype=np.int64)
+                        0 if moves.passage_threshold is None else 1,
+                        1 if model.bead_wall else 0], dtype=np.int64)
     iparams_gauss = iparams.copy()
     iparams_gauss[2] = 0
     fuller_guard = model.writhe == "fuller"
@@ -449,7 +450,7 @@ def _analyse(model, moves, steps, equilibrate, seed, done, total, z_all, wr_all,
     }
     diag = {
         "rejected_excluded_volume": int(c[_k.C_REJ_EV]),
-        "rejected_surface": int(c[_k.C_REJ_SURFACE]),
+        "rejected_surface": int(c[_k.C_REJ_SURFACE]),  # surface or bead wall
         "rejected_strand_passage": int(c[_k.C_REJ_PASSAGE]),
         "rejected_swept_passage": int(c[_k.C_REJ_SWEPT]),
         "axis_pole_fuller_moves": int(c[_k.C_AXIS_POLE]),
