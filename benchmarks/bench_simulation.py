@@ -8,6 +8,7 @@ Measures, at L = 750 nm, F = 2 pN, dLk = 10 turns (a buckled, plectonemic point)
    with the pole on the rotation axis, z-pole and exact fallbacks; "gauss": exact
    incremental double sum), after numba compilation, in the buckled state: from a
    configuration equilibrated for --equilibrate moves (the time of that is reported too);
+   and of "fuller" before buckling (dLk = 3, from the straight chain);
 2. wall time (and moves) until the standard error of the extension reaches
    --target-sem nm (default 5), running the chain from the straight start (--method,
    default fuller; --equilibrate moves discarded) in slices of 100k moves
@@ -32,8 +33,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 from plectoneme.simulation import ChainModel, simulate  # noqa: E402
 
 
-def moves_per_second(method: str, moves: int, initial=None) -> float:
-    model = ChainModel(force=2.0, turns=10.0, length=750.0, writhe=method)
+def moves_per_second(method: str, moves: int, initial=None, turns: float = 10.0) -> float:
+    model = ChainModel(force=2.0, turns=turns, length=750.0, writhe=method)
     simulate(model, 2000, seed=0, progress=False)  # compile / warm the cache
     t = time.perf_counter()
     simulate(model, moves, equilibrate=0, seed=1, initial=initial, progress=False)
@@ -97,6 +98,11 @@ def main(argv=None) -> int:
         res[f"moves_per_s_{method}"] = mv
         print(f"{method:>6}: {mv:10.0f} moves/s ({n_rate} moves from the buckled start)",
               flush=True)
+    n_pre = 50_000 if args.quick else 500_000
+    mv = moves_per_second("fuller", n_pre, turns=3.0)
+    res["moves_per_s_fuller_prebuckling_dLk3"] = mv
+    print(f"fuller: {mv:10.0f} moves/s before buckling (dLk = 3, {n_pre} moves from the "
+          "straight chain)", flush=True)
     if not args.quick:
         print(f"time to SEM(z) <= {args.target_sem} nm ({args.method}):")
         t = time_to_sem(args.target_sem, equilibrate=args.equilibrate, slice_chunks=5,

@@ -81,3 +81,23 @@ def test_pre_buckling_torque_vs_moroz_nelson():
     assert se < 0.005 * mn  # a meaningful comparison
     # the chain writhes (the twist is partitioned), it is not a straight rod
     assert r.writhe_turns > 10 * r.writhe_sem_turns
+
+
+@pytest.mark.slow
+def test_pre_buckling_torque_offset_is_discretisation_and_vanishes_at_small_b():
+    """The ~1% excess over Moroz-Nelson at b = 3 nm is a discretisation effect: with
+    b = 1.5 nm (N = 500) the simulated torque at dLk = 3, F = 2 pN, L = 750 nm agrees with
+    Moroz-Nelson within 3 SEM (measured with 4e6 moves: 9.783 +- 0.022 vs 9.781), while
+    with b = 6 nm (N = 125) it lies far above it, on the side the discrete-paraxial
+    estimate predicts (measured 10.092 +- 0.007, +3.2%; estimate +4.7%)."""
+    force, turns, L = 2.0, 3.0, 750.0
+    mn = moroz_nelson_torque_local(turns, force, L)
+    fine = simulate(ChainModel(force=force, turns=turns, length=L, segment_length=1.5),
+                    1500000, seed=4)
+    assert fine.diagnostics["errors_reliable"]
+    assert abs(fine.torque_pNnm - mn) < 3 * fine.torque_sem_pNnm
+    assert fine.torque_sem_pNnm < 0.004 * mn  # resolves the 1% offset of b = 3 nm
+    coarse = simulate(ChainModel(force=force, turns=turns, length=L, segment_length=6.0),
+                      600000, seed=4)
+    assert coarse.torque_pNnm - mn > 10 * coarse.torque_sem_pNnm
+    assert coarse.torque_pNnm - mn > 0.02 * mn

@@ -71,11 +71,13 @@ class ChainModel:
     bend_modulus, twist_modulus : Kb, Kt in pN nm^2 (defaults 205, 431).
     temperature : T in K (> 0; default 300).
     diameter : hard-core diameter d in nm (default 4; 0 switches excluded volume off).
-    writhe : "fuller" (default: Fuller single-sum increments, O(k) per move, with an
-        exact Gauss fallback whenever an arc of the tangent indicatrix may cross -z and
-        an exact check at every block end that redoes the block with the Gauss kernel
-        if a strand passage slipped through; same Metropolis decisions as "gauss") or
-        "gauss" (exact Klenin-Langowski double sum, incremental O(kN) per move).
+    writhe : "fuller" (default: writhe changes from Fuller's theorem, O(1) per move with
+        the pole on the rotation axis, else O(k) with the pole z, else the exact Gauss
+        change, each used only where provably exact; every move is tested for strand
+        passages, and an exact check at every block end redoes the block with the Gauss
+        kernel should the running writhe ever be off; same Metropolis decisions as
+        "gauss") or "gauss" (exact Klenin-Langowski double sum, incremental O(kN) per
+        move).
     surface : keep all vertices r_1 .. r_N at z > 0 (the impenetrable surface;
         default True; False only for tests of the move set against the phantom chain).
     bead_wall : keep all vertices r_0 .. r_{N-1} below the end, z < z_N (the bead: a
