@@ -624,6 +624,26 @@ def _trans_ray_hit(c, ux, uy, uz, w, ang, q0, dq):
 
 
 @njit(cache=True)
+def _bounding_sphere(pos, v0, v1):
+    """Centre (mean of the vertices v0..v1) and radius of a sphere containing them."""
+    cx = 0.0
+    cy = 0.0
+    cz = 0.0
+    for v in range(v0, v1 + 1):
+        cx += pos[v, 0]
+        cy += pos[v, 1]
+        cz += pos[v, 2]
+    inv = 1.0 / (v1 - v0 + 1)
+    cx *= inv
+    cy *= inv
+    cz *= inv
+    r2 = 0.0
+    for v in range(v0, v1 + 1):
+        r2 = max(r2, (pos[v, 0] - cx) ** 2 + (pos[v, 1] - cy) ** 2 + (pos[v, 2] - cz) ** 2)
+    return cx, cy, cz, math.sqrt(r2)
+
+
+@njit(cache=True)
 def _axis_interval(p0, dq, is_ray, c, ax, ay, az, out):
     """Height range (along a) and distance-from-axis range of the segment p0 + mu dq,
     mu in [0, 1] (or the ray, mu >= 0), for the axis through c along the unit a.
@@ -718,22 +738,7 @@ def _sweep_blocked(pos, s, e, is_pivot, ax, ay, az, ang):
         if l0 > 0 and l1 < n:
             if s <= l0 and l1 - 1 <= last:
                 continue  # all rotating
-            mx = 0.0
-            my = 0.0
-            mz = 0.0
-            for v in range(l0, l1 + 1):
-                mx += pos[v, 0]
-                my += pos[v, 1]
-                mz += pos[v, 2]
-            inv = 1.0 / (l1 - l0 + 1)
-            mx *= inv
-            my *= inv
-            mz *= inv
-            rad = 0.0
-            for v in range(l0, l1 + 1):
-                rad = max(rad, (pos[v, 0] - mx) ** 2 + (pos[v, 1] - my) ** 2
-                          + (pos[v, 2] - mz) ** 2)
-            rad = math.sqrt(rad)
+            mx, my, mz, rad = _bounding_sphere(pos, l0, l1)
             hc = (mx - c[0]) * ax + (my - c[1]) * ay + (mz - c[2]) * az
             rc = math.sqrt(max(0.0, (mx - c[0]) ** 2 + (my - c[1]) ** 2 + (mz - c[2]) ** 2
                                - hc * hc))
@@ -828,29 +833,11 @@ def _hard_core_ok(pos2, s, e, is_pivot, n_excl, d2min, reach2, dia, blk):
     for bb in range(nb):
         k0 = bb * EV_BLOCK
         k1 = min(k0 + EV_BLOCK, n)
-        cx = 0.0
-        cy = 0.0
-        cz = 0.0
-        for v in range(k0, k1 + 1):
-            cx += pos2[v, 0]
-            cy += pos2[v, 1]
-            cz += pos2[v, 2]
-        inv = 1.0 / (k1 - k0 + 1)
-        cx *= inv
-        cy *= inv
-        cz *= inv
-        r2 = 0.0
-        for v in range(k0, k1 + 1):
-            dx = pos2[v, 0] - cx
-            dy = pos2[v, 1] - cy
-            dz = pos2[v, 2] - cz
-            q = dx * dx + dy * dy + dz * dz
-            if q > r2:
-                r2 = q
+        cx, cy, cz, rad = _bounding_sphere(pos2, k0, k1)
         blk[bb, 0] = cx
         blk[bb, 1] = cy
         blk[bb, 2] = cz
-        blk[bb, 3] = math.sqrt(r2)
+        blk[bb, 3] = rad
     mlast = n - 1 if is_pivot else e
     for bm in range(s // EV_BLOCK, mlast // EV_BLOCK + 1):
         for bf in range(nb):
