@@ -11,7 +11,7 @@ try:  # pragma: no cover - exercised by the environment, not by a test
 
     HAVE_NUMBA = True
 except ImportError:  # pragma: no cover
-    _numba_njit = None
+    _numba_njit = None  # type: ignore[assignment]
     HAVE_NUMBA = False
 
 

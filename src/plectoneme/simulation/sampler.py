@@ -290,14 +290,16 @@ def simulate(
     if max_chunks is not None:
         max_chunks = check_int("max_chunks", max_chunks, 1)
     snapshots = check_int("snapshots", snapshots, 0)
+    snap_path = Path(".")
     if snapshots > 0:
         if snapshot_dir is None:
             raise ParameterError("snapshot_dir must be given when snapshots > 0")
-        snapshot_dir = Path(snapshot_dir)
-        snapshot_dir.mkdir(parents=True, exist_ok=True)
+        snap_path = Path(snapshot_dir)
+        snap_path.mkdir(parents=True, exist_ok=True)
     n = model.n
     total = equilibrate + steps
-    every = moves.sample_every
+    assert moves.sample_every is not None  # resolved() sets it
+    every: int = moves.sample_every
     n_total_samples = total // every
     kT = model.kT
     params = np.array([
@@ -414,7 +416,7 @@ def simulate(
                         st.fuller_redos += 1
                     start = c
                 if snap_done < snapshots and done + c == snap_targets[snap_done]:
-                    _write_xyz(snapshot_dir / f"snapshot_{snap_done:04d}.xyz", st.pos,
+                    _write_xyz(snap_path / f"snapshot_{snap_done:04d}.xyz", st.pos,
                                f"move={done + c} writhe_turns={st.state[0]:.6f} "
                                f"z_end_nm={st.pos[-1, 2]:.4f} force_pN={model.force:g} "
                                f"turns={model.turns:g}")
@@ -507,12 +509,12 @@ def twist_free_extension(result: SimulationResult, n_blocks: int = 20) -> tuple[
     w = np.exp(a - a.max())
     est = float(np.sum(w * z) / np.sum(w))
     nb = z.size // n_blocks
-    jk = []
+    jk_list = []
     for i in range(n_blocks):
         mask = np.ones(z.size, bool)
         mask[i * nb : (i + 1) * nb] = False
-        jk.append(np.sum(w[mask] * z[mask]) / np.sum(w[mask]))
-    jk = np.asarray(jk)
+        jk_list.append(np.sum(w[mask] * z[mask]) / np.sum(w[mask]))
+    jk = np.asarray(jk_list)
     err = math.sqrt((n_blocks - 1) / n_blocks * np.sum((jk - jk.mean()) ** 2))
     return est, err
 

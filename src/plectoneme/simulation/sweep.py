@@ -118,7 +118,7 @@ def run_sweep(
     moves = moves or MoveSettings()
     out = Path(out)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
-    tasks = []
+    tasks: list[dict] = []
     for f in forces:
         for t in turns:
             model = ChainModel(force=f, turns=t, **opts)  # validates every point up front
