@@ -22,14 +22,11 @@ from plectoneme.simulation.sampler import simulate
 
 
 def rot(v, u, a):
-    """Rodrigues rotation of v about the unit u by the angle a."""
-    return v * math.cos(a) + np.cross(u, v) * math.sin(a) + u * np.dot(u, v) * (1 - math.cos(a))
-
-
-def rot_many(v, u, angles):
-    """v rotated about u by each of the angles: shape (len(angles), 3)."""
-    a = np.asarray(angles)[:, None]
-    return v * np.cos(a) + np.cross(u, v) * np.sin(a) + u * np.dot(u, v) * (1 - np.cos(a))
+    """Rodrigues rotation about the unit u: a vector v (3,) or rows v (K, 3) by the angle
+    a, or one vector by each of the angles a (M,), giving (M, 3)."""
+    a = np.asarray(a, dtype=float)[..., None]
+    v = np.asarray(v, dtype=float)
+    return v * np.cos(a) + np.cross(u, v) * np.sin(a) + u * (v @ u)[..., None] * (1 - np.cos(a))
 
 
 def pole_terms(p, a, bs):
@@ -37,12 +34,6 @@ def pole_terms(p, a, bs):
     num = bs @ np.cross(p, a)
     den = 1.0 + p @ a + bs @ p + bs @ a
     return 2.0 * np.arctan2(num, den)
-
-
-def rot_many_rows(vs, u, a):
-    """Each row of vs rotated about u by the angle a."""
-    return (vs * math.cos(a) + np.cross(u, vs) * math.sin(a)
-            + np.outer(vs @ u, u) * (1 - math.cos(a)))
 
 
 def unit(rng):
@@ -75,9 +66,9 @@ def test_rotating_segment_hits_fixed_segment_or_ray_as_brute_force_says():
         fast = K._rot_hit(p0, dp, kind == 2, q0, dq, kind == 1, c, u[0], u[1], u[2], ang)
         om = []
         grid = np.linspace(0.0, ang, 1200)
-        r0 = c + rot_many(p0 - c, u, grid)
-        r1 = c + rot_many(p0 + dp - c, u, grid)
-        ds = rot_many(dp, u, grid)
+        r0 = c + rot(p0 - c, u, grid)
+        r1 = c + rot(p0 + dp - c, u, grid)
+        ds = rot(dp, u, grid)
         for a0, a1, d in zip(r0, r1, ds):
             if kind == 0:
                 om.append(K._omega_seg(a0, a1, q0, q0 + dq))
@@ -100,12 +91,12 @@ def test_translated_vertical_ray_hits_segment_as_brute_force_says():
         dq = 3 * rng.normal(size=3)
         ang = rng.uniform(-1.5, 1.5)
         psi = ang * rng.uniform(-0.5, 1.5)
-        y = c + rot(w, u, psi) + (rng.uniform(-1.0, 3.0), 0.0, 0.0)[::-1] \
+        y = c + rot(w, u, psi) + (0.0, 0.0, rng.uniform(-1.0, 3.0)) \
             + 0.05 * rng.normal(size=3)
         q0 = y - rng.uniform(0.0, 1.0) * dq
         fast = K._trans_ray_hit(c, u[0], u[1], u[2], w, ang, q0, dq)
         om = [K._omega_ray(q0, q0 + dq, base, 0.0, 0.0, 1.0)
-              for base in c + rot_many(w, u, np.linspace(0.0, ang, 1200))]
+              for base in c + rot(w, u, np.linspace(0.0, ang, 1200))]
         assert fast == jumps(om), it
         counts[fast] += 1
     assert min(counts.values()) > 40
@@ -121,7 +112,7 @@ def test_junction_arc_crosses_the_axis_points_as_brute_force_says():
         slow = []
         for q in (u, -u):
             p = -q  # the triangle from p jumps when the arc crosses -p = q
-            slow.append(jumps(pole_terms(p, a, rot_many(b, u, np.linspace(0.0, ang, 1500)))))
+            slow.append(jumps(pole_terms(p, a, rot(b, u, np.linspace(0.0, ang, 1500)))))
         assert tuple(fast) == tuple(slow), it
         n_hits += sum(slow)
     assert 30 < n_hits < 270
@@ -141,7 +132,7 @@ def _moved(pos, s, e, u, ang, pivot, b=3.0):
     n = pos.shape[0] - 1
     tang = np.diff(pos, axis=0) / b
     new = pos.copy()
-    new[s + 1:e + 2] = new[s] + b * np.cumsum(rot_many_rows(tang[s:e + 1], u, ang), axis=0)
+    new[s + 1:e + 2] = new[s] + b * np.cumsum(rot(tang[s:e + 1], u, ang), axis=0)
     if pivot:
         new[n] = new[n - 1] + (0.0, 0.0, b)
     else:
@@ -176,9 +167,9 @@ def test_sweep_test_and_axis_pole_increment_on_a_writhed_chain(writhed_chain):
         # a passage = a jump of 2 turns of the exact writhe along the rotation
         assert blocked == bool(np.any(np.abs(np.diff(path)) > 1.0)), (it, pivot)
         blocked_n += blocked
-        new_t = np.array([rot(tang[q], u, ang) for q in range(s, e + 1)])
+        new_t = rot(tang[s:e + 1], u, ang)
         dwr = K._axis_pole_dwr(tang, new_t, s, e, u[0], u[1], u[2], ang)
-        if not blocked and dwr == dwr:
+        if not blocked and not math.isnan(dwr):
             assert dwr == pytest.approx(path[-1] - path[0], abs=1e-9)
             exact_n += 1
     assert blocked_n > 10 and exact_n > 10

@@ -1010,7 +1010,7 @@ def _attempt_move(tang, pos, pos2, wmat, state, counters, rn, params, iparams, b
     if mode == 0:
         dsum = 0.0
         # pieces s..e moved rigidly (crankshaft) or rotated (pivot, with ray B translated)
-        top = e + 1 if is_pivot else e + 1
+        top = e + 1
         for k in range(s, e + 1):
             for l in range(0, s):
                 v = _pair_omega(pos2, l, k, n)
@@ -1039,7 +1039,7 @@ def _attempt_move(tang, pos, pos2, wmat, state, counters, rn, params, iparams, b
     else:
         # Fuller's theorem, first with the pole +-a (O(1), see _axis_pole_dwr) ...
         dwr_a = _axis_pole_dwr(tang, new_t, s, e, ax, ay, az, ang)
-        if dwr_a == dwr_a:
+        if not math.isnan(dwr_a):
             counters[C_AXIS_POLE] += 1
             wr_new = wr_old + dwr_a
         else:
@@ -1089,11 +1089,10 @@ def _attempt_move(tang, pos, pos2, wmat, state, counters, rn, params, iparams, b
         accept = _hard_core_ok(pos2, s, e, is_pivot, n_excl, d2min, reach2, dia, blk)
         if not accept:
             counters[C_REJ_EV] += 1
-    if accept and sweep_check:
-        # no strand may pass through another during the move (topology conserved)
-        if _sweep_blocked(pos, s, e, is_pivot, ax, ay, az, ang):
-            accept = False
-            counters[C_REJ_SWEPT] += 1
+    # no strand may pass through another during the move (topology conserved)
+    if accept and sweep_check and _sweep_blocked(pos, s, e, is_pivot, ax, ay, az, ang):
+        accept = False
+        counters[C_REJ_SWEPT] += 1
     if accept:
         for q in range(s, e + 1):
             for c in range(3):
