@@ -49,10 +49,16 @@ def read_table(path: str | Path) -> dict[str, np.ndarray]:
         return np.array([float(r[name]) if r.get(name) not in (None, "") else math.nan
                          for r in rows])
 
-    out = {k: col(k) for k in rows[0] if k not in ("ensemble", "grid", "consistent",
-                                                    "starts_agree", "equilibrated",
-                                                    "errors_reliable")}
-    for k in ("consistent", "starts_agree", "equilibrated", "errors_reliable"):
+    flags = ("consistent", "starts_agree", "equilibrated", "errors_reliable")
+    out = {}
+    for k in rows[0]:
+        if k in flags:
+            continue
+        try:
+            out[k] = col(k)
+        except ValueError:      # a text column (ensemble, grid, ladder): not needed here
+            continue
+    for k in flags:
         if k in rows[0]:
             out[k] = np.array([r[k] for r in rows], dtype=object)
     order = np.argsort(out["turns"])

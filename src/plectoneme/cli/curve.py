@@ -93,7 +93,7 @@ def compute(args: argparse.Namespace) -> tuple[list[Any], dict[str, Any], float]
                 bar.update(len(turns))
             curves.append(c)
     out_params: dict[str, Any] = {"model": args.model, **params}
-    if args.model == "purohit2008":
+    if args.model in ("purohit2008", "domains"):
         out_params.update(model.options)  # type: ignore[attr-defined]
     if args.trap_stiffness is not None:
         out_params["trap_stiffness_pNnm_per_rad"] = args.trap_stiffness

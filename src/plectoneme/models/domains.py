@@ -55,6 +55,7 @@ import numpy as np
 from ..curves import HatCurve, slope_and_plateau
 from ..errors import ParameterError
 from ..params import check_positive
+from ..twisted_wlc import twist_part
 from ..units import KB_PN_NM_PER_K
 from .base import COMMON, Model, ParamSpec, register
 
@@ -76,8 +77,12 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
                         1.74080, 1.71803, 1.69117, 1.65841, 1.61606])
 
 #: calibrated effective constants (docs/models.md, "domains: calibration")
-DEFAULT_CONFINEMENT = 0.552
-DEFAULT_LOOP_FREE_ENERGY_KT = -1.05
+DEFAULT_CONFINEMENT = 0.538
+DEFAULT_LOOP_FREE_ENERGY_KT = -1.98
+
+#: the twist part of the stretched chain: the numerical ground state of
+#: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
+STRETCHED = ("exact", "moroz-nelson")
 
 #: largest torque of the tables, as a fraction of the Moroz-Nelson limit 2 S(0)
 TAU_MAX_FRACTION = 0.95
@@ -427,6 +432,7 @@ class DomainParams:
     confinement: float
     loop_free_energy: float  # kT
     detect_min_contour: float = 0.0  # nm; a domain shorter than this counts as unbuckled
+    stretched: str = "exact"  # twist part of the stretched chain: "exact" (W1) or "moroz-nelson"
 
     @property
     def kT(self) -> float:
@@ -450,10 +456,18 @@ def tables(p: DomainParams) -> dict[str, Any]:
     g, dz_dF = 0.0, 0.0
     z, dz_dF = wlc_extension(F, Apers, kT)
     g = wlc_free_energy(F, Apers, kT)
-    f_s = g + kT / Kb * (S - S0)                     # pN
-    w_s = kT * tau / (8.0 * math.pi * Kb * S)        # turns / nm
-    zeta_s = z - 0.5 * kT * (1.0 / S - 1.0 / S0)     # relative extension
-    dzeta_dF = dz_dF + 0.25 * kT * Kb * (1.0 / S**3 - 1.0 / S0**3)
+    if p.stretched == "exact":
+        # the twisted chain's ground state (twisted_wlc, eq. W1) beyond Moroz-Nelson
+        tw = twist_part(F, tau, Kb, kT)
+        f_s = g + tw["f"]                            # pN
+        w_s = tw["w"]                                # turns / nm
+        zeta_s = z + tw["zeta"]                      # relative extension
+        dzeta_dF = dz_dF + tw["dzeta_dF"]
+    else:
+        f_s = g + kT / Kb * (S - S0)                     # pN
+        w_s = kT * tau / (8.0 * math.pi * Kb * S)        # turns / nm
+        zeta_s = z - 0.5 * kT * (1.0 / S - 1.0 / S0)     # relative extension
+        dzeta_dF = dz_dF + 0.25 * kT * Kb * (1.0 / S**3 - 1.0 / S0**3)
     # clamped ends (tangents along z at surface and bead): -(kT/2) ln(S^2 / S0^2)
     g_end = -0.5 * kT * np.log(S * S / X0)
     w_end = -(kT * tau / 4.0) / (S * S) / TWO_PI     # -(1/2pi) d g_end / dtau
@@ -720,6 +734,12 @@ class Domains(Model):
                   "a definition of the observable, not a fitted constant"),
     )
 
+    def __init__(self, stretched: str = "exact"):
+        if stretched not in STRETCHED:
+            raise ParameterError(f"stretched must be one of {', '.join(STRETCHED)}, "
+                                 f"got {stretched!r}")
+        self.options: dict[str, str] = {"stretched": stretched}
+
     def domain_params(self, force: float, params: Mapping[str, object] | None) -> DomainParams:
         p = self.resolve(params)
         if p["temperature"] <= 0:
@@ -727,7 +747,7 @@ class Domains(Model):
         return DomainParams(check_positive("force", force, "pN"), p["length"], p["bend_modulus"],
                             p["twist_modulus"], p["temperature"], p["diameter"],
                             p["confinement"], p["loop_free_energy"],
-                            p["detect_min_contour"])
+                            p["detect_min_contour"], self.options["stretched"])
 
     def solve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None,

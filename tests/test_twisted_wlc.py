@@ -1,0 +1,132 @@
+"""The twisted worm-like chain beyond Moroz-Nelson (plectoneme.twisted_wlc, eq. W1)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from plectoneme import twisted_wlc as W
+from plectoneme.errors import ParameterError
+from plectoneme.units import KB_PN_NM_PER_K
+
+KT = KB_PN_NM_PER_K * 300.0
+KB = 205.0
+
+
+def _mn_twist(F: float, tau: float) -> tuple[float, float, float]:
+    """Moroz-Nelson twist part (Purohit eqs. 26-27): free energy, writhe, extension."""
+    S = math.sqrt(KB * F - tau * tau / 4 - KT * KT / 32)
+    S0 = math.sqrt(KB * F - KT * KT / 32)
+    return (KT / KB * (S - S0), KT * tau / (8 * math.pi * KB * S), -0.5 * KT * (1 / S - 1 / S0))
+
+
+def test_eigenvalue_converges_at_second_order():
+    # halving the step divides the error by ~4 (flux form, wall by a ghost point)
+    e = [W.ground_state(24.0, 5.0, n=n) - W.ground_state(24.0, 0.0, n=n)
+         for n in (200, 400, 800)]
+    ratio = (e[0] - e[1]) / (e[1] - e[2])
+    assert 3.0 < ratio < 5.0
+    assert abs(e[1] - e[2]) < 2e-5
+
+
+def test_free_chain_is_the_worm_like_chain():
+    # at u = 0 and large a the ground state is the stretched WLC: e = -a + sqrt(a) - 1/4 ...
+    # (Marko-Siggia high-force limit); extension <cos> = 1 - 1/(2 sqrt(a)) to O(1/a)
+    a = 2000.0
+    g = W.ground_state_moments(a, 0.0)
+    assert g["cos"] == pytest.approx(1 - 1 / (2 * math.sqrt(a)), abs=2 / a)
+
+
+def test_hellmann_feynman():
+    # de/da = -<cos theta>, de/du = -u <tan^2(theta/2)>: eigenvalue derivatives against the
+    # eigenvector's moments
+    a, u, h = 24.0, 5.0, 1e-4
+    g = W.ground_state_moments(a, u)
+    dda = (W.ground_state(a + h, u) - W.ground_state(a - h, u)) / (2 * h)
+    ddu = (W.ground_state(a, u + h) - W.ground_state(a, u - h)) / (2 * h)
+    assert dda == pytest.approx(-g["cos"], rel=1e-6)
+    assert ddu == pytest.approx(-u * g["tan2"], rel=1e-5)
+
+
+@pytest.mark.parametrize("F", [2.0, 10.0])
+def test_moroz_nelson_limit(F):
+    # at high force and small torque the exact twist part approaches the expansion
+    # (relative corrections O(1/sqrt(Kb F)/kT))
+    tau = 0.2 * 2 * math.sqrt(KB * F)
+    t = W.twist_part(F, np.array([tau]), KB, KT)
+    f, w, z = _mn_twist(F, tau)
+    tol = 3.0 / math.sqrt(KB * F / KT**2)
+    assert t["f"][0] == pytest.approx(f, rel=tol)
+    assert t["w"][0] == pytest.approx(w, rel=tol)
+    assert t["zeta"][0] == pytest.approx(z, rel=tol)
+
+
+def test_anharmonic_shortening_near_buckling():
+    # near the buckling torque the expansion underestimates the twist-induced shortening
+    # (the simulation's pre-buckling extension, docs/models.md "domains")
+    t = W.twist_part(2.0, np.array([20.0]), KB, KT)
+    ratio = t["zeta"][0] / _mn_twist(2.0, 20.0)[2]
+    assert 1.2 < ratio < 1.5
+
+
+def test_table_is_thermodynamically_consistent():
+    # zeta = -df/dF and w = -(1/2 pi) df/dtau between the table's nodes
+    F, tau = 1.7, np.array([3.3, 11.1, 17.9])
+    t = W.twist_part(F, tau, KB, KT)
+    h = 1e-4
+    dfdF = (W.twist_part(F + h, tau, KB, KT)["f"] - W.twist_part(F - h, tau, KB, KT)["f"]) / (2 * h)
+    dfdt = (W.twist_part(F, tau + h, KB, KT)["f"] - W.twist_part(F, tau - h, KB, KT)["f"]) / (2 * h)
+    np.testing.assert_allclose(t["zeta"], -dfdF, rtol=2e-3)
+    np.testing.assert_allclose(t["w"], -dfdt / (2 * math.pi), rtol=2e-3)
+    dz = (W.twist_part(F + h, tau, KB, KT)["zeta"] - W.twist_part(F - h, tau, KB, KT)["zeta"])
+    np.testing.assert_allclose(t["dzeta_dF"], dz / (2 * h), rtol=2e-3)
+
+
+def test_table_against_direct_eigenvalues():
+    # off the nodes, the interpolated table against a fresh eigen-solution
+    for F, tau in ((0.7, 8.0), (2.3, 21.0), (6.1, 40.0)):
+        a, u = KB * F / KT**2, tau / KT
+        t = W.twist_part(F, np.array([tau]), KB, KT)
+        direct = KT * KT / KB * (W.ground_state(a, u) - W.ground_state(a, 0.0))
+        assert t["f"][0] == pytest.approx(direct, rel=1e-4)
+        g, g0 = W.ground_state_moments(a, u), W.ground_state_moments(a, 0.0)
+        assert t["zeta"][0] == pytest.approx(g["cos"] - g0["cos"], rel=2e-3)
+
+
+def test_out_of_table_is_refused():
+    with pytest.raises(ParameterError, match="outside the stretched-chain table"):
+        W.twist_part(1e-4, np.array([0.0]), KB, KT)
+    with pytest.raises(ParameterError, match="exceeds the stretched-chain table"):
+        W.twist_part(1.0, np.array([2 * math.sqrt(KB)]), KB, KT)
+    with pytest.raises(ParameterError, match="wall"):
+        W.ground_state(10.0, 1.0, wall=4.0)
+
+
+def test_shipped_table_matches_its_builder():
+    # the shipped file is what build_table makes (spot check of two rows, cheap)
+    t = W._table()
+    for i in (10, 60):
+        a = math.exp(t["x"][i])
+        j = 50
+        d = W.ground_state(a, 2 * t["m"][j] * math.sqrt(a)) - W.ground_state(a, 0.0)
+        assert t["delta"][i, j] == pytest.approx(d, rel=1e-10, abs=1e-12)
+
+
+def test_domains_pre_buckling_shortening_against_the_simulation():
+    # the calibration sweep (tests/data, F = 2 pN, L = 750 nm): the shortening from 0 to 6
+    # turns, before any domain forms, is the stretched part's alone.  The exact twist part
+    # is within 10% of the simulation; the Moroz-Nelson expansion falls 25% short.
+    import csv
+    from pathlib import Path
+
+    from plectoneme.models import get_model
+
+    with open(Path(__file__).parent / "data" / "sim_F2_L750_results.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    z = {float(r["turns"]): float(r["extension_nm"]) for r in rows}
+    sim = z[0.0] - z[6.0]
+    for stretched, lo, hi in (("exact", 0.9, 1.1), ("moroz-nelson", 0.6, 0.8)):
+        c = get_model("domains", stretched=stretched).curve(2.0, [0.0, 6.0])
+        assert lo < (c.extension_nm[0] - c.extension_nm[1]) / sim < hi, stretched
