@@ -694,6 +694,7 @@ def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True
         "ok": ok, **division,
         # for distributions
         "_P": P, "_ext_state": ext_s, "_var_state": var_in, "_n": n, "_Lp": Lp,
+        "_torque_state": torque_state, "_detected_state": q,
     }
 
 
