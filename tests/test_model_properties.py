@@ -9,13 +9,14 @@ the manner of pylake's ``verify_derivative``).
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from plectoneme.errors import ParameterError
+from plectoneme.errors import ParameterError, PlectonemeWarning
 from plectoneme.models import get_model
 from plectoneme.models.base import REGISTRY
 from plectoneme.params import RodModuli
@@ -37,7 +38,10 @@ SETTINGS = settings(max_examples=25, deadline=None, derandomize=True,
 def _curve(name, F, turns, params):
     """The model's curve, or None where the model refuses the parameters (one clear error)."""
     try:
-        return get_model(name).curve(F, np.asarray(turns, float), params)
+        with warnings.catch_warnings():
+            # domains announces its no-solution points (tested in test_domains_range.py)
+            warnings.simplefilter("ignore", PlectonemeWarning)
+            return get_model(name).curve(F, np.asarray(turns, float), params)
     except ParameterError as exc:
         assert str(exc)  # refused with a message, never a crash
         return None

@@ -104,6 +104,26 @@ def ground_state_moments(a: float, u: float, wall: float = WALL, n: int = N_THET
             "tan2": float(p @ np.tan(0.5 * th) ** 2)}
 
 
+#: the stretched state holds while the ground state of (W1) stays in its well: at most
+#: this probability beyond the barrier top theta* = 2 arccos(sqrt(m)) (``m_valid``)
+MAX_BEYOND_BARRIER = 0.05
+
+
+def beyond_barrier(a: float, m: float, wall: float = WALL, n: int = N_THETA) -> float:
+    """Probability of the ground state of (W1) beyond the barrier top theta* (0 for m <= 1/2,
+    where the barrier lies beyond the wall).  Near 1 the state is no longer the stretched
+    chain's metastable well but sits against the wall: there W1 does not apply."""
+    from scipy.linalg import eigh_tridiagonal
+
+    _check(a, wall)
+    d, o, th = _operator(a, 2.0 * m * math.sqrt(a), wall, n)
+    _, vec = eigh_tridiagonal(d, o, select="i", select_range=(0, 0))
+    p = vec[:, 0] ** 2
+    p /= p.sum()
+    top = 2.0 * math.acos(math.sqrt(m)) if m > 0 else math.pi
+    return float(p[th > top].sum())
+
+
 def build_table(n_x: int = N_X, n_m: int = N_M) -> dict[str, np.ndarray]:
     """The table's fields on its nodes (a few seconds).
 
@@ -126,8 +146,23 @@ def build_table(n_x: int = N_X, n_m: int = N_M) -> dict[str, np.ndarray]:
             zeta[i, j] = g["cos"] - g0["cos"]
     zeta_m = np.asarray(np.gradient(zeta, m, axis=1, edge_order=2))
     zeta_m[:, 0] = 0.0                      # zeta is even in m
+    m_valid = np.empty(n_x)
+    for i, xi in enumerate(x):
+        a = math.exp(xi)
+        lo, hi = 0.5, M_MAX                 # beyond_barrier increases with m
+        if beyond_barrier(a, hi) < MAX_BEYOND_BARRIER:
+            m_valid[i] = hi
+            continue
+        for _ in range(30):
+            mid = 0.5 * (lo + hi)
+            if beyond_barrier(a, mid) < MAX_BEYOND_BARRIER:
+                lo = mid
+            else:
+                hi = mid
+        m_valid[i] = lo
     return {"x": x, "m": m, "delta": delta, "delta_m": delta_m, "zeta": zeta,
-            "zeta_m": zeta_m, "wall": np.array(WALL), "n_theta": np.array(N_THETA)}
+            "zeta_m": zeta_m, "m_valid": m_valid, "wall": np.array(WALL),
+            "n_theta": np.array(N_THETA)}
 
 
 @functools.lru_cache(maxsize=1)
@@ -170,6 +205,16 @@ def _hermite(m_nodes: np.ndarray, y: np.ndarray, dy: np.ndarray, m: np.ndarray
     der = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * d0 + (-6 * t2 + 6 * t) * y1
            + (3 * t2 - 2 * t) * d1) / h
     return val, der
+
+
+def max_torque(force: float, Kb: float, kT: float) -> float:
+    """The largest torque (pN nm) at which the stretched state of (W1) exists:
+    m_valid(a) 2 sqrt(Kb F), m_valid where the ground state's probability beyond the barrier
+    reaches MAX_BEYOND_BARRIER (0.69-0.79 over the table; 0.73 at 2 pN)."""
+    a = Kb * force / (kT * kT)
+    t = _table()
+    mv = float(np.interp(math.log(min(max(a, A_MIN), A_MAX)), t["x"], t["m_valid"]))
+    return mv * 2.0 * math.sqrt(Kb * force)
 
 
 def twist_part(force: float, tau: np.ndarray, Kb: float, kT: float

@@ -80,7 +80,11 @@ def compute(args: argparse.Namespace) -> tuple[list[Any], dict[str, Any], float]
                 if args.model == "purohit2008":
                     c = model.curve(F, turns, params, progress=progress.callback(bar))  # type: ignore[call-arg]
                 else:
-                    c = model.curve(F, turns, params)
+                    with warnings.catch_warnings(record=True) as caught:
+                        warnings.simplefilter("always", PlectonemeWarning)
+                        c = model.curve(F, turns, params)
+                    for msg in {str(w.message) for w in caught}:
+                        h.warn(msg)
                     bar.update(len(turns))
                 c.molecule_turns = None  # type: ignore[attr-defined]
             else:

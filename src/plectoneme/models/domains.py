@@ -55,7 +55,7 @@ import numpy as np
 from ..curves import HatCurve, slope_and_plateau
 from ..errors import ParameterError
 from ..params import check_positive
-from ..twisted_wlc import twist_part
+from ..twisted_wlc import max_torque, twist_part
 from ..units import KB_PN_NM_PER_K
 from .base import COMMON, Model, ParamSpec, register
 
@@ -91,6 +91,20 @@ N_LP = 40
 MAX_DOMAINS = 12
 #: states whose probability stays below this at every point are dropped after Z is summed
 PRUNE = 1e-15
+#: the model's range: the stretched chain left between the domains and the ends (Lfree of
+#: W_n, P-weighted) must be at least this many lambda = sqrt(Kb/F); below it the domains'
+#: end zones overlap and the positional measure's extension term (kT n (n+1) 1.9 lambda /
+#: (F Lfree)) diverges: short molecules at low force, or a molecule that is nearly all
+#: plectoneme.  Such points are reported as no-solution (docs/models.md, "Range").
+MIN_FREE_LAMBDAS = 3.0
+#: the model's range in force and length (docs/models.md, "Range"): Kb F / kT^2 >= MIN_STRETCH
+#: (F >= 0.21 pN at Kb = 205 pN nm^2, 300 K; below it mean extensions rise with turns) and
+#: L >= MIN_LENGTH_LAMBDAS lambda (two walls' excluded zones 2 x 3.83 lambda plus 4 lambda)
+MIN_STRETCH = 2.5
+#: above it the model's end loop is outside its table (docs/models.md, "Range"; tested to
+#: give monotonic hat curves up to 15 pN, validated against the simulation at 1-4 pN)
+MAX_FORCE_PN = 10.0
+MIN_LENGTH_LAMBDAS = 12.0
 
 
 # ----------------------------------------------------------------------------------------
@@ -451,6 +465,9 @@ def tables(p: DomainParams) -> dict[str, Any]:
         raise ParameterError(f"force {F:g} pN is too low for the Moroz-Nelson stretched part")
     S0 = math.sqrt(X0)
     tau_max = TAU_MAX_FRACTION * 2.0 * S0
+    if p.stretched == "exact":
+        # beyond it the ground state of W1 leaves its well (twisted_wlc.max_torque)
+        tau_max = min(tau_max, max_torque(F, Kb, kT))
     tau = np.linspace(0.0, tau_max, N_TAU)
     S = np.sqrt(X0 - tau * tau / 4.0)
     g, dz_dF = 0.0, 0.0
@@ -621,6 +638,12 @@ def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True
     shape = np.where(first, frac * frac, frac)
     dshape = np.where(first, 2.0 * frac, 1.0)
     d1 = d1a + shape * (d1b - d1a)
+    # the Legendre transform (D2) needs dLk/dtau > 0 across the cell: where the guard above
+    # flattened Lk (a state whose loops' writhe falls with the torque faster than its twist
+    # grows: many curls at low force) the state is unstable at fixed dLk and is left out.
+    # Floored at 1e-12 instead, (kT/2) ln(dLk/dtau) gave such a state a spurious weight
+    # (0.3 pN, 3 turns: one n = 2 state at P = 0.88 and a 200-nm dip in the hat curve).
+    inside = inside & (Lk1 > Lk0) & (d1a > 0) & (d1b > 0)
     # d ln(d1) / dLk of that interpolant: the state torque below is then exactly
     # (1/2 pi) dG/dLk of eq. (D2) as evaluated here
     dlnd1 = np.where(d1 > 1e-12, dshape * (d1b - d1a) / np.where(d1 > 1e-12, d1, 1.0), 0.0) \
@@ -692,6 +715,7 @@ def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True
         "extension_unbuckled_nm": np.where(ok, ext_u, nan),
         "superhelix_length_nm": np.where(ok, (P * Lp[:, None]).sum(axis=0), nan),
         "ok": ok, **division,
+        "free_lambdas": np.where(ok, (P * lfree[:, None]).sum(axis=0) / lam, nan),
         # for distributions
         "_P": P, "_ext_state": ext_s, "_var_state": var_in, "_n": n, "_Lp": Lp,
         "_torque_state": torque_state, "_detected_state": q,
@@ -745,6 +769,27 @@ class Domains(Model):
         p = self.resolve(params)
         if p["temperature"] <= 0:
             raise ParameterError("temperature must be > 0 K for the domains model")
+        force = check_positive("force", force, "pN")
+        kT = KB_PN_NM_PER_K * p["temperature"]
+        f_min = MIN_STRETCH * kT * kT / p["bend_modulus"]
+        if force < f_min:
+            raise ParameterError(
+                f"force must be >= {f_min:.3g} pN for the domains model at bend modulus "
+                f"{p['bend_modulus']:g} pN nm^2 and {p['temperature']:g} K (Kb F / kT^2 >= "
+                f"{MIN_STRETCH:g}: below it the chain is not stretched and the model's "
+                f"stretched part does not apply), got {force:g}")
+        if force > MAX_FORCE_PN:
+            raise ParameterError(
+                f"force must be <= {MAX_FORCE_PN:g} pN for the domains model (its end loop, "
+                f"the Coyne loop cut at eq. 18, exists up to m = tau / (2 sqrt(Kb F)) = 0.56, "
+                f"and at higher forces buckling happens beyond it), got {force:g}")
+        lam = math.sqrt(p["bend_modulus"] / force)
+        if p["length"] < MIN_LENGTH_LAMBDAS * lam:
+            raise ParameterError(
+                f"length must be >= {MIN_LENGTH_LAMBDAS:g} lambda = {MIN_LENGTH_LAMBDAS * lam:.0f} nm "
+                f"for the domains model at {force:g} pN (lambda = sqrt(Kb/F) = {lam:.1f} nm: a "
+                f"shorter molecule has no room for a domain's end loop and the walls' excluded "
+                f"zones), got {p['length']:g}")
         return DomainParams(check_positive("force", force, "pN"), p["length"], p["bend_modulus"],
                             p["twist_modulus"], p["temperature"], p["diameter"],
                             p["confinement"], p["loop_free_energy"],
@@ -761,7 +806,8 @@ class Domains(Model):
     def curve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None) -> HatCurve:
         t = np.asarray(turns, dtype=float)
-        r = self.solve(force, t, params, with_division=False)
+        r = dict(self.solve(force, t, params, with_division=False))
+        _mark_out_of_range(r, t, force, self.resolve(params)["bend_modulus"])
         sign = np.where(t < 0, -1.0, 1.0)
         pb = r["p_buckled"]
         state = ["no-solution" if not o else ("plectoneme" if q >= 0.5 else "straight")
@@ -777,6 +823,40 @@ class Domains(Model):
                         extension_std_nm=r["extension_std_nm"],
                         extension_buckled_nm=r["extension_buckled_nm"],
                         extension_unbuckled_nm=r["extension_unbuckled_nm"])
+
+
+def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
+                       bend_modulus: float) -> None:
+    """Points without a solution or outside the model's range become no-solution (NaN), with
+    one PlectonemeWarning that says which and why (never a silent NaN or a wrong number)."""
+    import warnings
+
+    from ..errors import PlectonemeWarning
+
+    lam = math.sqrt(bend_modulus / force)
+    short = r["ok"] & ~(r["free_lambdas"] >= MIN_FREE_LAMBDAS)
+    bad = ~r["ok"] | short
+    if not bad.any():
+        return
+    ok = r["ok"] & ~short
+    for k, v in r.items():
+        if not k.startswith("_") and k != "ok" and isinstance(v, np.ndarray) \
+                and v.shape == t.shape and v.dtype.kind == "f":
+            r[k] = np.where(ok, v, np.nan)
+    r["ok"] = ok
+    parts = []
+    if short.any():
+        parts.append(f"{int(short.sum())} point(s) from {float(np.min(np.abs(t[short]))):g} turns "
+                     f"leave less than {MIN_FREE_LAMBDAS:g} lambda = "
+                     f"{MIN_FREE_LAMBDAS * lam:.0f} nm of stretched chain between the domains "
+                     "(the molecule is too short for this force, or nearly all plectoneme)")
+    nosol = bad & ~short
+    if nosol.any():
+        parts.append(f"{int(nosol.sum())} point(s) from {float(np.min(np.abs(t[nosol]))):g} turns "
+                     "need a torque beyond the stretched state's range (twisted_wlc.max_torque; "
+                     "0.95 x 2 sqrt(Kb F) with stretched='moroz-nelson')")
+    warnings.warn(PlectonemeWarning(f"domains at F = {force:g} pN: " + "; ".join(parts)
+                                    + ": reported as no-solution"), stacklevel=3)
 
 
 def _buckling(t: np.ndarray, r: Mapping[str, np.ndarray]) -> tuple[float, float]:

@@ -1,0 +1,88 @@
+"""The domains model's range: clear refusals outside it, no garbage inside it."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from plectoneme import twisted_wlc as W
+from plectoneme.errors import ParameterError, PlectonemeWarning
+from plectoneme.models import domains as D
+from plectoneme.models import get_model
+from plectoneme.units import KB_PN_NM_PER_K
+
+KT = KB_PN_NM_PER_K * 300.0
+
+
+@pytest.fixture(scope="module")
+def model():
+    return get_model("domains")
+
+
+@pytest.mark.parametrize("force, length, match", [
+    (0.1, 750.0, "force must be >= 0.209 pN"),
+    (20.0, 750.0, "force must be <= 10 pN"),
+    (0.5, 100.0, "length must be >= 12 lambda = 243 nm"),
+])
+def test_refused_outside_the_range(model, force, length, match):
+    with pytest.raises(ParameterError, match=match):
+        model.curve(force, [0.0, 1.0], {"length": length})
+
+
+@pytest.mark.parametrize("force, length", [
+    (0.25, 750.0), (0.3, 750.0), (0.3, 3000.0), (0.5, 375.0), (1.0, 200.0), (1.0, 3000.0),
+    (2.0, 375.0), (4.0, 10000.0), (10.0, 750.0),
+])
+def test_hat_curves_are_monotonic_and_bounded(model, force, length):
+    # for turns >= 0 the mean extension never rises with the turns (beyond 1 nm per
+    # quarter turn), never exceeds L and the torque is never negative; points outside the
+    # model's range are NaN and announced (before: a 175-nm spike at 0.3 pN, 3 turns, from a
+    # state whose Lk(tau) was flattened by the convexity guard)
+    t = np.arange(0.0, length / 750.0 * (8.0 * math.sqrt(force) + 8.0) + 1e-9, 0.25)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", PlectonemeWarning)
+        c = model.curve(force, t, {"length": length})
+    z = c.extension_nm
+    good = np.isfinite(z)
+    assert good.sum() >= 5
+    assert np.all(np.diff(z[good]) < 1.0)
+    assert np.nanmax(z) < length
+    assert np.nanmin(c.torque_pNnm) > -1e-9
+    nan_states = [s for s, g in zip(c.state, good) if not g]
+    assert all(s == "no-solution" for s in nan_states)
+    if not good.all():
+        assert any("reported as no-solution" in str(w.message) for w in caught)
+
+
+def test_out_of_range_points_warn_and_are_nan(model):
+    t = np.arange(0.0, 20.01, 1.0)
+    with pytest.warns(PlectonemeWarning, match=f"less than {D.MIN_FREE_LAMBDAS:g} lambda"):
+        c = model.curve(0.5, t)
+    assert np.isnan(c.extension_nm[-1]) and c.state[-1] == "no-solution"
+    assert np.isfinite(c.extension_nm[:10]).all()
+
+
+def test_reference_conditions_are_inside_the_range(model):
+    # the validated conditions (1-4 pN at 750 nm over the simulated turns, docs/data) have
+    # no excluded point
+    for F, top in ((1.0, 12.0), (2.0, 16.0), (3.0, 19.0), (4.0, 20.0)):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", PlectonemeWarning)
+            c = model.curve(F, np.arange(0.0, top + 0.01, 0.25))
+        assert np.isfinite(c.extension_nm).all()
+
+
+def test_stretched_state_torque_limit():
+    # the ground state of W1 leaves its well between m = 0.68 and 0.8 (wall at pi/2);
+    # at m = 0.5 the barrier lies beyond the wall and nothing is beyond it
+    t = W._table()
+    assert 0.65 < t["m_valid"].min() and t["m_valid"].max() < 0.82
+    assert W.beyond_barrier(24.0, 0.5) == 0.0
+    m = W.max_torque(2.0, 205.0, KT) / (2 * math.sqrt(205.0 * 2.0))
+    assert W.beyond_barrier(24.0, m - 0.01) < W.MAX_BEYOND_BARRIER < W.beyond_barrier(24.0, m + 0.01)
+    # the model's torque grid stops there
+    p = get_model("domains").domain_params(2.0, None)
+    assert D.tables(p)["tau"][-1] == pytest.approx(W.max_torque(2.0, 205.0, KT))
