@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from plectoneme.errors import ParameterError
+from plectoneme.errors import ParameterError, PlectonemeWarning
 from plectoneme.kirchhoff import RodSolution
 from plectoneme.models import MODEL_NAMES, get_model
 from plectoneme.models import domains as D
@@ -104,8 +105,9 @@ def test_zero_turns_is_the_worm_like_chain(model, F):
 
 
 def test_high_force_limit(model):
-    """Odijk: 1 - ext/L -> (1/2) sqrt(kT/(A F)) at large force; no buckling at small dLk."""
-    F = 30.0
+    """Odijk: 1 - ext/L -> (1/2) sqrt(kT/(A F)) at large force; no buckling at small dLk
+    (10 pN, the model's largest force)."""
+    F = 10.0
     r = model.solve(F, [0.0, 3.0])
     odijk = 1 - 0.5 * math.sqrt(KT / (KB / KT * F))
     assert r["extension_nm"][0] / 750.0 == pytest.approx(odijk, abs=2e-3)
@@ -117,8 +119,11 @@ def test_short_molecule_buckles_later_per_length(model):
     L shrinks, and a very short molecule does not buckle where a long one does."""
     sig = []
     for L in (300.0, 750.0, 1500.0):
-        t = np.arange(0, 40.01, 0.1) * L / 750.0
-        c = model.curve(2.0, t, {"length": L})
+        t = np.arange(0, 14.01, 0.1) * L / 750.0
+        with warnings.catch_warnings():
+            # the shortest molecule is nearly all plectoneme at the top of the range
+            warnings.simplefilter("ignore", PlectonemeWarning)
+            c = model.curve(2.0, t, {"length": L})
         sig.append(c.transition()["buckling_turns"] / L)
     assert sig[0] > sig[1] > sig[2]
 
