@@ -109,3 +109,70 @@ def continuous_wlc_high_force(force: float, length: float,
     kb = check_positive("bend_modulus", bend_modulus, "pN nm^2")
     kT = KB_PN_NM_PER_K * check_positive("temperature", temperature, "K")
     return length * (1.0 - 0.5 * kT / math.sqrt(kb * f))
+
+
+def discrete_twisted_wlc(
+    force: float,
+    torque: float,
+    segment_length: float = 3.0,
+    bend_modulus: float = DEFAULT_BEND_MODULUS,
+    temperature: float = DEFAULT_TEMPERATURE,
+    bending: str = "matched",
+    quadrature: int = 120,
+    azimuths: int = 192,
+) -> dict[str, float]:
+    """Bulk writhe and extension per length of the simulator's *discrete* chain at torque.
+
+    The stretched, twisted chain of N segments b with Fuller's writhe of the polygon of
+    tangents (each bond t_i -> t_{i+1} contributes the signed solid angle Omega of the
+    spherical triangle (z, t_i, t_{i+1}) over 2 pi; van Oosterom & Strackee, IEEE Trans.
+    Biomed. Eng. 30, 125 (1983): tan(Omega/2) = z.(t x t') / (1 + z.t + z.t' + t.t')).  At
+    torque tau the weight of a bond is exp(kappa (t.t' - 1) + (tau/kT) Omega) and of a
+    tangent exp(F b t_z / kT); the azimuth difference is integrated numerically (the weight
+    depends on it only), leaving a transfer matrix in x = cos(theta), Gauss-Legendre on the
+    forward hemisphere x in [0, 1] (as the continuum's eq. W1 in ``plectoneme.twisted_wlc``:
+    backward tangents are loops).  The largest eigenvalue Lambda gives the free energy per
+    length -(kT/b) ln Lambda; the writhe per length (turns/nm) and the relative extension
+    are its derivatives by torque and force (central differences).  No ends, no excluded
+    volume.  ``bending``: "matched" (the simulator's default, kappa from
+    ``model.matched_kappa``) or "cosine" (kappa = Kb/(b kT)).
+    """
+    from .model import matched_kappa
+
+    f = check_positive("force", force, "pN")
+    tau = float(torque)
+    if not math.isfinite(tau):
+        raise ParameterError(f"torque must be finite, got {torque!r}")
+    b = check_positive("segment_length", segment_length, "nm")
+    kb = check_positive("bend_modulus", bend_modulus, "pN nm^2")
+    kT = KB_PN_NM_PER_K * check_positive("temperature", temperature, "K")
+    nq = check_int("quadrature", quadrature, 16)
+    nphi = check_int("azimuths", azimuths, 16)
+    if bending not in ("matched", "cosine"):
+        raise ParameterError(f"bending must be 'matched' or 'cosine', got {bending!r}")
+    kappa = matched_kappa(kb / kT, b) if bending == "matched" else kb / (b * kT)
+    x, w = np.polynomial.legendre.leggauss(nq)
+    x, w = 0.5 * (x + 1.0), 0.5 * w
+    s = np.sqrt(1.0 - x * x)
+    phi = (np.arange(nphi) + 0.5) * (2.0 * math.pi / nphi)
+    X, Xp = x[:, None, None], x[None, :, None]
+    S, Sp = s[:, None, None], s[None, :, None]
+    cosg = X * Xp + S * Sp * np.cos(phi)[None, None, :]
+    omega = 2.0 * np.arctan2(S * Sp * np.sin(phi)[None, None, :], 1.0 + X + Xp + cosg)
+    bend = np.exp(kappa * (cosg - 1.0))
+    sw = np.sqrt(w[:, None] * w[None, :])
+
+    def ln_lambda(F: float, t: float) -> float:
+        # +Omega and -Omega (azimuths phi and 2 pi - phi) pair up: cosh
+        k = (bend * np.cosh((t / kT) * omega)).sum(axis=2) * (2.0 * math.pi / nphi)
+        k *= np.exp(F * b / kT * 0.5 * (x[:, None] + x[None, :]))
+        m = sw * k
+        return math.log(float(np.linalg.eigvalsh(0.5 * (m + m.T))[-1]))
+
+    ht = 1e-3 * max(1.0, abs(tau))
+    hf = 1e-3 * f
+    g = -(kT / b) * ln_lambda(f, tau)
+    dg_dt = -(kT / b) * (ln_lambda(f, tau + ht) - ln_lambda(f, tau - ht)) / (2 * ht)
+    dg_df = -(kT / b) * (ln_lambda(f + hf, tau) - ln_lambda(f - hf, tau)) / (2 * hf)
+    return {"free_energy_pN": g, "writhe_per_nm": -dg_dt / (2.0 * math.pi),
+            "relative_extension": -dg_df, "kappa": kappa}
