@@ -2,6 +2,7 @@
 
     PYTHONPATH=src python scripts/domains_experiments.py wall DEGREES
     PYTHONPATH=src python scripts/domains_experiments.py lnlp ALPHA [L0_NM]
+    PYTHONPATH=src python scripts/domains_experiments.py discrete [B_NM]
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
 the two constants on the F = 2 pN, L = 750 nm reference sweep exactly as
@@ -13,7 +14,11 @@ scripts/calibrate_domains.py does, and prints the six summary quantities at 1-4 
 * ``lnlp``: every domain pays an extra ALPHA kT ln(1 + Lp_i / L0) (L0 default 10 nm; the
   n domains of a state taken as equal shares): a size-dependent cost that keeps short
   domains short.  Not a term of the model: it tests whether such a cost is what the jump
-  misses.
+  misses;
+* ``discrete``: the stretched part's twist term from the simulator's own discrete chain
+  (segment B_NM, default 3 nm: ``simulation.reference.discrete_twisted_wlc``, Kb = 205,
+  300 K) instead of the continuum's W1, tabulated at each force on 50 torques (~1 min):
+  the model for the simulated molecule rather than for DNA.
 
 Nothing here changes the model's defaults.
 """
@@ -71,14 +76,68 @@ def use_lnlp(alpha: float, l0: float) -> None:
     D._states = states  # type: ignore[assignment]
 
 
+def use_discrete(b: float) -> None:
+    import functools
+
+    from scipy.interpolate import CubicSpline
+
+    # free energy per length at (F, tau) of the discrete chain relative to tau = 0, from its
+    # largest eigenvalue (the same kernel as discrete_twisted_wlc)
+    from plectoneme.simulation.model import matched_kappa
+    from plectoneme.simulation.reference import discrete_twisted_wlc  # noqa: F401
+    from plectoneme.units import KB_PN_NM_PER_K
+
+    kT = KB_PN_NM_PER_K * 300.0
+    kb = 205.0
+    kappa = matched_kappa(kb / kT, b)
+    x, w = np.polynomial.legendre.leggauss(120)
+    x, w = 0.5 * (x + 1.0), 0.5 * w
+    s = np.sqrt(1.0 - x * x)
+    phi = (np.arange(192) + 0.5) * (2.0 * math.pi / 192)
+    X, Xp, S, Sp = x[:, None, None], x[None, :, None], s[:, None, None], s[None, :, None]
+    cosg = X * Xp + S * Sp * np.cos(phi)[None, None, :]
+    omega = 2.0 * np.arctan2(S * Sp * np.sin(phi)[None, None, :], 1.0 + X + Xp + cosg)
+    bend = np.exp(kappa * (cosg - 1.0))
+    sw = np.sqrt(w[:, None] * w[None, :])
+
+    def ln_lambda(F: float, t: float) -> float:
+        k = (bend * np.cosh((t / kT) * omega)).sum(axis=2) * (2.0 * math.pi / 192)
+        k *= np.exp(F * b / kT * 0.5 * (x[:, None] + x[None, :]))
+        m = sw * k
+        return math.log(float(np.linalg.eigvalsh(0.5 * (m + m.T))[-1]))
+
+    @functools.cache
+    def spline(F: float) -> CubicSpline:
+        taus = np.linspace(0.0, 0.97 * 2 * math.sqrt(kb * F), 50)
+        l0 = ln_lambda(F, 0.0)
+        g = np.array([-(kT / b) * (ln_lambda(F, t) - l0) for t in taus])
+        return CubicSpline(taus, g, bc_type=((1, 0.0), "not-a-knot"))
+
+    def twist_part(force, tau, Kb, kT_):  # type: ignore[no-untyped-def]
+        tau = np.asarray(tau, dtype=float)
+        h = 0.02 * force
+        f0 = spline(round(force, 9))(np.abs(tau))
+        fp = spline(round(force + h, 9))(np.abs(tau))
+        fm = spline(round(force - h, 9))(np.abs(tau))
+        d0 = spline(round(force, 9))(np.abs(tau), 1)
+        return {"f": f0, "w": -np.sign(tau) * d0 / (2 * math.pi), "zeta": -(fp - fm) / (2 * h),
+                "dzeta_dF": -(fp - 2 * f0 + fm) / h**2}
+
+    D.twist_part = twist_part  # type: ignore[assignment]
+    D.max_torque = lambda F, Kb, kT_: 0.75 * 2 * math.sqrt(Kb * F)  # type: ignore[assignment]
+
+
 def main(argv: list[str]) -> int:
-    if len(argv) < 2 or argv[0] not in ("wall", "lnlp"):
+    if not argv or argv[0] not in ("wall", "lnlp", "discrete") or \
+            (argv[0] != "discrete" and len(argv) < 2):
         print(__doc__)
         return 2
     if argv[0] == "wall":
         use_wall(float(argv[1]))
-    else:
+    elif argv[0] == "lnlp":
         use_lnlp(float(argv[1]), float(argv[2]) if len(argv) > 2 else 10.0)
+    else:
+        use_discrete(float(argv[1]) if len(argv) > 1 else 3.0)
     r = C.calibrate(C.read_table(DATA))
     print(f"{' '.join(argv)}: confinement {r['confinement']:.4f}, loop_free_energy "
           f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")
