@@ -16,11 +16,12 @@ from __future__ import annotations
 
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 from types import ModuleType
 
 from .. import __version__
-from ..errors import PlectonemeError
+from ..errors import PlectonemeError, PlectonemeWarning
 from . import buckled, curve, figures, fit, helpers, plect, shape, simulate
 from .helpers import PROG, Parser, UsageError, dump_json, format_error, report_error
 
@@ -72,6 +73,24 @@ def _debug() -> bool:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default ``sys.argv[1:]``); return the exit status."""
+    with warnings.catch_warnings():
+        # the library's warnings as one line each, "plectoneme: warning: ...", once per text
+        shown: set[str] = set()
+        plain = warnings.showwarning
+
+        def show(message, category, filename, lineno, file=None, line=None):  # type: ignore[no-untyped-def]
+            if issubclass(category, PlectonemeWarning):
+                if str(message) not in shown:
+                    shown.add(str(message))
+                    helpers.warn(str(message))
+            else:
+                plain(message, category, filename, lineno, file, line)
+
+        warnings.showwarning = show
+        return _main(argv)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     args_in = list(sys.argv[1:] if argv is None else argv)
     try:
         parser = build_parser()
