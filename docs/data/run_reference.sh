@@ -18,3 +18,8 @@ plectoneme simulate --force 1 --length 750 --turns 0 1 2 3 4 4.25 4.5 4.75 5 5.2
 plectoneme simulate --force 4 --length 750 --turns 0 2 4 6 8 10 10.5 11 11.25 11.5 11.75 12 12.25 12.5 12.75 13 13.25 13.5 14 14.5 15 16 17 18 19 20 --steps 1500000 --equilibrate 400000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F4_L750 > $RUNS/F4_L750.log 2>&1
 # F4_L750_transition: a finer ladder across the 4 pN transition, added for the same reason as at 3 pN
 plectoneme simulate --force 4 --length 750 --turns 9 9.5 9.75 10 10.25 10.5 10.75 11 11.5 12 13 --steps 1500000 --equilibrate 400000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F4_L750_transition > $RUNS/F4_L750_transition.log 2>&1
+# F2_L1500 and F1_L1500 (run afterwards, 2026-12-16 16:25 UTC on; 2x the moves for 2x the segments)
+# F2_L1500: 21 points
+plectoneme simulate --force 2 --length 1500 --turns 0 3 6 9 11 12 12.5 13 13.25 13.5 13.75 14 14.25 14.5 15 16 17 18 19 20 21 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F2_L1500 > $RUNS/F2_L1500.log 2>&1
+# F1_L1500: 20 points
+plectoneme simulate --force 1 --length 1500 --turns 0 2 4 6 7 8 8.5 8.75 9 9.25 9.5 9.75 10 10.5 11 12 13 14 15 16 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F1_L1500 > $RUNS/F1_L1500.log 2>&1
