@@ -2,12 +2,13 @@
 
 import json
 import math
+import warnings
 
 import numpy as np
 import pytest
 
 from plectoneme.cli import main
-from plectoneme.errors import ModelConsistencyWarning, ParameterError
+from plectoneme.errors import ModelConsistencyWarning, ParameterError, PlectonemeWarning
 from plectoneme.models import MODEL_NAMES, get_model, trap_curve
 from plectoneme.units import KB_PN_NM_PER_K
 
@@ -18,7 +19,10 @@ TURNS = np.linspace(-25.0, 25.0, 101)
 
 @pytest.mark.parametrize("name", MODEL_NAMES)
 def test_extension_even_torque_odd(name):
-    c = get_model(name).curve(2.0, TURNS)
+    with warnings.catch_warnings():
+        # domains: |turns| > 22.5 leave the molecule nearly all plectoneme (no-solution)
+        warnings.simplefilter("ignore", PlectonemeWarning)
+        c = get_model(name).curve(2.0, TURNS)
     ext, tor = c.extension_nm, c.torque_pNnm
     np.testing.assert_allclose(ext, ext[::-1], rtol=1e-12, equal_nan=True)
     np.testing.assert_allclose(tor, -tor[::-1], rtol=1e-12, atol=1e-12, equal_nan=True)

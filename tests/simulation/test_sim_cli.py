@@ -130,13 +130,15 @@ def test_simulate_plot_against_models_at_the_same_parameters(tmp_path, capsys):
             "--seed", "1", "--out", str(out), "--workers", "1", "--no-progress",
             "--bend-modulus", "180", "--plot", str(fig)]
     assert run_cli(argv) == 0
-    capsys.readouterr()
+    err = capsys.readouterr().err
     assert fig.exists() and fig.stat().st_size > 10_000
     with (tmp_path / "fig" / "hat_models.csv").open() as fh:
         rows = list(csv.DictReader(fh))
+    # L = 60 nm is below the domains model's range (12 lambda = 114 nm here): left out of
+    # the figure with one warning line, the simulation and the other models kept
     assert {r["model"] for r in rows} == {"purohit2008 (free energy)",
-                                          "purohit2008 (constant torque)", "marko2007",
-                                          "domains"}
+                                          "purohit2008 (constant torque)", "marko2007"}
+    assert "warning: domains not drawn: length must be >= 12 lambda" in err
     marko = [r for r in rows if r["model"] == "marko2007"]
     ref = get_model("marko2007").curve(2.0, [0.0, 3.0], {"length": 60.0, "bend_modulus": 180.0})
     assert [float(r["extension_nm"]) for r in marko] == pytest.approx(list(ref.extension_nm))

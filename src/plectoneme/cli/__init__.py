@@ -87,6 +87,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                 plain(message, category, filename, lineno, file, line)
 
         warnings.showwarning = show
+        # shown, never raised (an outer "error" filter, e.g. the test suite's, would turn a
+        # warning about one curve into a failed command)
+        warnings.simplefilter("always", PlectonemeWarning)
         return _main(argv)
 
 

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import os
+import warnings
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, PlectonemeWarning
 from ..params import RodModuli, check_positive
 from ..thermal import moroz_nelson_torque as _mn_torque
 from ..units import DEFAULT_BEND_MODULUS, DEFAULT_TEMPERATURE, DEFAULT_TWIST_MODULUS
@@ -158,9 +159,14 @@ def compare_with_models(points, path=None, *, length: float = 750.0,
                          ("marko2007", get_model("marko2007")),
                          ("domains", get_model("domains"))):
         mp = dict(params or {}, length=length)
-        c = model.curve(force, dense, mp)
+        try:
+            c = model.curve(force, dense, mp)
+            at = model.curve(force, turns, mp)
+        except ParameterError as exc:
+            # a model outside its range at these parameters is left out, and said so
+            warnings.warn(PlectonemeWarning(f"{label} not drawn: {exc}"), stacklevel=2)
+            continue
         curves[label] = (dense, c.extension_nm, c.torque_pNnm)
-        at = model.curve(force, turns, mp)
         for i, n in enumerate(turns):
             rows.append({"model": label, "turns": float(n), "extension_nm": float(at.extension_nm[i]),
                          "torque_pNnm": float(at.torque_pNnm[i])})
