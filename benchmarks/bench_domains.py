@@ -8,7 +8,8 @@ process's CPU time (the machine may be shared with Monte Carlo runs: the CPU tim
 cost of the code, the wall time what a user waits on the machine as it is); the load
 average is recorded.
 
-* warm_same: a 121-point hat curve (0-30 turns, 2 pN, 750 nm) again (superhelix table
+* warm_same: a 121-point hat curve (-20 to 20 turns, 2 pN, 750 nm: both chiralities, inside
+  the model's range, which ends near 22 turns where the molecule is nearly all plectoneme) again (superhelix table
   cached), median of 20;
 * warm_new: the same with length and moduli changed each repetition (no table reused),
   median of 10;
@@ -17,7 +18,7 @@ average is recorded.
   5) and the time inside it from before the imports to the result;
 * import: ``import plectoneme.models`` alone, inside the fresh process;
 * fit: two-parameter fit (bend_modulus, twist_modulus) with plectoneme.fitting to
-  synthetic domains data at 1, 2, 3 pN (21 turns each, 2 nm noise), from a start 10% off:
+  synthetic domains data at 1, 2, 3 pN (21 turns each from 0 to 15, 2 nm noise), from a start 10% off:
   the first fit in the process (lmfit imported on first use) and the same fit again;
   with ``--runs``, also to the simulation's curves at the forces that exist there.
 """
@@ -50,7 +51,7 @@ def main(runs: str | None = None) -> dict:
 
     res: dict = {"load_average": os.getloadavg()[0]}
     m = get_model("domains")
-    turns = np.linspace(0.0, 30.0, 121)
+    turns = np.linspace(-20.0, 20.0, 121)
     m.curve(2.0, turns)
     res["hat_curve_121_warm_same_ms"], res["hat_curve_121_warm_same_cpu_ms"] = _timed(
         lambda k: m.curve(2.0, turns), 20)
@@ -60,7 +61,7 @@ def main(runs: str | None = None) -> dict:
     code = ("import time; t=time.perf_counter(); c=time.process_time(); import numpy as np; "
             "t1=time.perf_counter(); from plectoneme.models import get_model; "
             "t2=time.perf_counter(); "
-            "get_model('domains').curve(2.0, np.linspace(0, 30, 121)); "
+            "get_model('domains').curve(2.0, np.linspace(-20, 20, 121)); "
             "print(time.perf_counter()-t, time.process_time()-c, t2-t1)")
     walls, inside, cpu, imp = [], [], [], []
     for _ in range(5):
@@ -77,7 +78,7 @@ def main(runs: str | None = None) -> dict:
     res["fresh_process_inside_cpu_s"] = float(np.median(cpu))
     res["import_plectoneme_models_s"] = float(np.median(imp))
 
-    data = simulate_hat_data("domains", [1.0, 2.0, 3.0], np.arange(0.0, 21.0, 1.0),
+    data = simulate_hat_data("domains", [1.0, 2.0, 3.0], np.linspace(0.0, 15.0, 21),
                              noise_nm=2.0, seed=3)
     t, c = time.perf_counter(), time.process_time()
     fit = fit_hat_curves(data, "domains", free=("bend_modulus", "twist_modulus"),

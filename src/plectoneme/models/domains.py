@@ -97,6 +97,9 @@ PRUNE = 1e-15
 #: (F Lfree)) diverges: short molecules at low force, or a molecule that is nearly all
 #: plectoneme.  Such points are reported as no-solution (docs/models.md, "Range").
 MIN_FREE_LAMBDAS = 3.0
+#: a point whose states with MAX_DOMAINS domains weigh more than this is out of range (the
+#: cap on n would bind: very long molecules far past buckling)
+MAX_DOMAINS_WEIGHT = 0.01
 #: the model's range in force and length (docs/models.md, "Range"): Kb F / kT^2 >= MIN_STRETCH
 #: (F >= 0.21 pN at Kb = 205 pN nm^2, 300 K; below it mean extensions rise with turns) and
 #: L >= MIN_LENGTH_LAMBDAS lambda (two walls' excluded zones 2 x 3.83 lambda plus 4 lambda)
@@ -716,6 +719,7 @@ def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True
         "superhelix_length_nm": np.where(ok, (P * Lp[:, None]).sum(axis=0), nan),
         "ok": ok, **division,
         "free_lambdas": np.where(ok, (P * lfree[:, None]).sum(axis=0) / lam, nan),
+        "p_max_domains": np.where(ok, (P * (n[:, None] >= MAX_DOMAINS)).sum(axis=0), nan),
         # for distributions
         "_P": P, "_ext_state": ext_s, "_var_state": var_in, "_n": n, "_Lp": Lp,
         "_torque_state": torque_state, "_detected_state": q,
@@ -835,6 +839,8 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
 
     lam = math.sqrt(bend_modulus / force)
     short = r["ok"] & ~(r["free_lambdas"] >= MIN_FREE_LAMBDAS)
+    capped = r["ok"] & ~short & ~(r["p_max_domains"] <= MAX_DOMAINS_WEIGHT)
+    short = short | capped
     bad = ~r["ok"] | short
     if not bad.any():
         return
@@ -845,6 +851,10 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
             r[k] = np.where(ok, v, np.nan)
     r["ok"] = ok
     parts = []
+    if capped.any():
+        parts.append(f"{int(capped.sum())} point(s) from {float(np.min(np.abs(t[capped]))):g} "
+                     f"turns need more than the model's {MAX_DOMAINS} domains")
+    short = short & ~capped
     if short.any():
         parts.append(f"{int(short.sum())} point(s) from {float(np.min(np.abs(t[short]))):g} turns "
                      f"leave less than {MIN_FREE_LAMBDAS:g} lambda = "
