@@ -544,7 +544,10 @@ def test_ctrl_c_in_simulate_says_how_to_resume(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "plectoneme", "simulate", "--force", "2", "--turns", "0", "1",
          "--length", "300", "--steps", "1e8", "--out", str(out), "--workers", "1"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=package_env())
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=package_env(),
+        # default SIGINT in the child: a suite started as a background job (`cmd &` in a
+        # non-interactive shell) has SIGINT ignored, and the child would inherit that
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 60
     while not (out / "checkpoints").exists() and time.time() < deadline:
         time.sleep(0.1)
