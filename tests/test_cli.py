@@ -547,7 +547,7 @@ def test_ctrl_c_in_simulate_says_how_to_resume(tmp_path):
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=package_env(),
         # default SIGINT in the child: a suite started as a background job (`cmd &` in a
         # non-interactive shell) has SIGINT ignored, and the child would inherit that
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # noqa: PLW1509
     deadline = time.time() + 60
     while not (out / "checkpoints").exists() and time.time() < deadline:
         time.sleep(0.1)

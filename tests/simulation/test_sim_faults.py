@@ -193,7 +193,7 @@ def test_ctrl_c_stops_the_workers_and_keeps_checkpoints(tmp_path):
     # default SIGINT in the child: a suite started as a background job (`cmd &` in a
     # non-interactive shell) has SIGINT ignored, and the child would inherit that
     parent = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                              preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                              preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # noqa: PLW1509
     try:
         for _ in range(240):
             time.sleep(0.5)
