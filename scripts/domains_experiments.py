@@ -81,30 +81,14 @@ def use_discrete(b: float) -> None:
 
     from scipy.interpolate import CubicSpline
 
-    # free energy per length at (F, tau) of the discrete chain relative to tau = 0, from its
-    # largest eigenvalue (the same kernel as discrete_twisted_wlc)
-    from plectoneme.simulation.model import matched_kappa
-    from plectoneme.simulation.reference import discrete_twisted_wlc  # noqa: F401
+    from plectoneme.simulation.reference import discrete_twisted_ln_lambda
     from plectoneme.units import KB_PN_NM_PER_K
 
+    # free energy per length at (F, tau) of the discrete chain relative to tau = 0, from the
+    # largest eigenvalue of discrete_twisted_wlc's transfer matrix
     kT = KB_PN_NM_PER_K * 300.0
     kb = 205.0
-    kappa = matched_kappa(kb / kT, b)
-    x, w = np.polynomial.legendre.leggauss(120)
-    x, w = 0.5 * (x + 1.0), 0.5 * w
-    s = np.sqrt(1.0 - x * x)
-    phi = (np.arange(192) + 0.5) * (2.0 * math.pi / 192)
-    X, Xp, S, Sp = x[:, None, None], x[None, :, None], s[:, None, None], s[None, :, None]
-    cosg = X * Xp + S * Sp * np.cos(phi)[None, None, :]
-    omega = 2.0 * np.arctan2(S * Sp * np.sin(phi)[None, None, :], 1.0 + X + Xp + cosg)
-    bend = np.exp(kappa * (cosg - 1.0))
-    sw = np.sqrt(w[:, None] * w[None, :])
-
-    def ln_lambda(F: float, t: float) -> float:
-        k = (bend * np.cosh((t / kT) * omega)).sum(axis=2) * (2.0 * math.pi / 192)
-        k *= np.exp(F * b / kT * 0.5 * (x[:, None] + x[None, :]))
-        m = sw * k
-        return math.log(float(np.linalg.eigvalsh(0.5 * (m + m.T))[-1]))
+    ln_lambda, _ = discrete_twisted_ln_lambda(b, kb, 300.0)
 
     @functools.cache
     def spline(F: float) -> CubicSpline:

@@ -137,12 +137,37 @@ def discrete_twisted_wlc(
     volume.  ``bending``: "matched" (the simulator's default, kappa from
     ``model.matched_kappa``) or "cosine" (kappa = Kb/(b kT)).
     """
-    from .model import matched_kappa
-
     f = check_positive("force", force, "pN")
     tau = float(torque)
     if not math.isfinite(tau):
         raise ParameterError(f"torque must be finite, got {torque!r}")
+    kT = KB_PN_NM_PER_K * check_positive("temperature", temperature, "K")
+    b = check_positive("segment_length", segment_length, "nm")
+    ln_lambda, kappa = discrete_twisted_ln_lambda(b, bend_modulus, temperature, bending,
+                                                  quadrature, azimuths)
+    ht = 1e-3 * max(1.0, abs(tau))
+    hf = 1e-3 * f
+    g = -(kT / b) * ln_lambda(f, tau)
+    dg_dt = -(kT / b) * (ln_lambda(f, tau + ht) - ln_lambda(f, tau - ht)) / (2 * ht)
+    dg_df = -(kT / b) * (ln_lambda(f + hf, tau) - ln_lambda(f - hf, tau)) / (2 * hf)
+    return {"free_energy_pN": g, "writhe_per_nm": -dg_dt / (2.0 * math.pi),
+            "relative_extension": -dg_df, "kappa": kappa}
+
+
+def discrete_twisted_ln_lambda(
+    segment_length: float = 3.0,
+    bend_modulus: float = DEFAULT_BEND_MODULUS,
+    temperature: float = DEFAULT_TEMPERATURE,
+    bending: str = "matched",
+    quadrature: int = 120,
+    azimuths: int = 192,
+):  # type: ignore[no-untyped-def]
+    """The transfer matrix of ``discrete_twisted_wlc`` as a function: returns
+    ``(ln_lambda, kappa)``, ``ln_lambda(F, tau)`` the log of its largest eigenvalue at force
+    F (pN) and torque tau (pN nm); the free energy per length is -(kT/b) ln_lambda.  The
+    kernel's geometry is built once, so many (F, tau) cost one eigenvalue each."""
+    from .model import matched_kappa
+
     b = check_positive("segment_length", segment_length, "nm")
     kb = check_positive("bend_modulus", bend_modulus, "pN nm^2")
     kT = KB_PN_NM_PER_K * check_positive("temperature", temperature, "K")
@@ -169,10 +194,4 @@ def discrete_twisted_wlc(
         m = sw * k
         return math.log(float(np.linalg.eigvalsh(0.5 * (m + m.T))[-1]))
 
-    ht = 1e-3 * max(1.0, abs(tau))
-    hf = 1e-3 * f
-    g = -(kT / b) * ln_lambda(f, tau)
-    dg_dt = -(kT / b) * (ln_lambda(f, tau + ht) - ln_lambda(f, tau - ht)) / (2 * ht)
-    dg_df = -(kT / b) * (ln_lambda(f + hf, tau) - ln_lambda(f - hf, tau)) / (2 * hf)
-    return {"free_energy_pN": g, "writhe_per_nm": -dg_dt / (2.0 * math.pi),
-            "relative_extension": -dg_df, "kappa": kappa}
+    return ln_lambda, kappa
