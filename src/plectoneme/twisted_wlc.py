@@ -46,6 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ParameterError
+from .interp import CubicHermite
 
 #: the stretched state's tangents stay in the forward hemisphere (module docstring)
 WALL = 0.5 * math.pi
@@ -192,21 +193,6 @@ def _lagrange_rows(field: np.ndarray, x: np.ndarray, x0: float) -> tuple[np.ndar
     return wts @ rows, (dwts @ rows) / h
 
 
-def _hermite(m_nodes: np.ndarray, y: np.ndarray, dy: np.ndarray, m: np.ndarray
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """Cubic Hermite interpolation on the uniform m nodes, value and d/dm."""
-    h = m_nodes[1] - m_nodes[0]
-    j = np.clip(np.floor(m / h).astype(int), 0, m_nodes.size - 2)
-    t = (m - m_nodes[j]) / h
-    y0, y1, d0, d1 = y[j], y[j + 1], dy[j] * h, dy[j + 1] * h
-    t2, t3 = t * t, t * t * t
-    val = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * d0 + (-2 * t3 + 3 * t2) * y1 \
-        + (t3 - t2) * d1
-    der = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * d0 + (-6 * t2 + 6 * t) * y1
-           + (3 * t2 - 2 * t) * d1) / h
-    return val, der
-
-
 def max_torque(force: float, Kb: float, kT: float) -> float:
     """The largest torque (pN nm) at which the stretched state of (W1) exists:
     m_valid(a) 2 sqrt(Kb F), m_valid where the ground state's probability beyond the barrier
@@ -242,9 +228,11 @@ def twist_part(force: float, tau: np.ndarray, Kb: float, kT: float
     dm_row, _ = _lagrange_rows(t["delta_m"], t["x"], x0)
     z_row, zx_row = _lagrange_rows(t["zeta"], t["x"], x0)
     zm_row, zmx_row = _lagrange_rows(t["zeta_m"], t["x"], x0)
-    d, dm = _hermite(t["m"], d_row, dm_row, m)
-    z, zm = _hermite(t["m"], z_row, zm_row, m)
-    zx, _ = _hermite(t["m"], zx_row, zmx_row, m)
+    hd = CubicHermite(t["m"], d_row, dm_row)
+    hz = CubicHermite(t["m"], z_row, zm_row)
+    d, dm = hd(m), hd(m, 1)
+    z, zm = hz(m), hz(m, 1)
+    zx = CubicHermite(t["m"], zx_row, zmx_row)(m)
     f = kT * kT / Kb * d
     # d/du at fixed a = (1 / (2 sqrt a)) d/dm; d/da at fixed u = (1/a)(d/dx - (m/2) d/dm)
     w = -np.sign(tau) * (kT / (2.0 * math.pi * Kb)) * dm / (2.0 * math.sqrt(a))

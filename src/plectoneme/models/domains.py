@@ -54,6 +54,7 @@ import numpy as np
 
 from ..curves import HatCurve, slope_and_plateau
 from ..errors import ParameterError
+from ..interp import CubicHermite
 from ..params import check_positive
 from ..twisted_wlc import max_torque, twist_part
 from ..units import KB_PN_NM_PER_K
@@ -166,36 +167,13 @@ def wlc_free_energy(force: float, persistence_nm: float, kT: float) -> float:
 N_SUPERHELIX = 40
 
 
-class _Hermite:
-    """Cubic Hermite interpolant on increasing nodes with given values and slopes
-    (the same curve as scipy.interpolate.CubicHermiteSpline, without importing scipy)."""
-
-    def __init__(self, x: np.ndarray, y: np.ndarray, dy: np.ndarray):
-        self.x, self.y, self.dy = (np.asarray(a, float) for a in (x, y, dy))
-
-    def __call__(self, t: np.ndarray, nu: int = 0) -> np.ndarray:
-        x, y, dy = self.x, self.y, self.dy
-        t = np.asarray(t, float)
-        i = np.clip(np.searchsorted(x, t, side="right") - 1, 0, x.size - 2)
-        h = x[i + 1] - x[i]
-        s = (t - x[i]) / h
-        y0, y1, m0, m1 = y[i], y[i + 1], dy[i] * h, dy[i + 1] * h
-        if nu == 0:
-            return ((2 * s**3 - 3 * s**2 + 1) * y0 + (s**3 - 2 * s**2 + s) * m0
-                    + (-2 * s**3 + 3 * s**2) * y1 + (s**3 - s**2) * m1)
-        if nu == 1:
-            return ((6 * s**2 - 6 * s) * y0 + (3 * s**2 - 4 * s + 1) * m0
-                    + (-6 * s**2 + 6 * s) * y1 + (3 * s**2 - 2 * s) * m1) / h
-        raise ValueError("nu must be 0 or 1")
-
-
 @lru_cache(maxsize=256)
 def superhelix_spline(tau_max: float, Kb: float, kT: float, d: float, c: float):  # type: ignore[no-untyped-def]
     """Cubic Hermite interpolant of f_p(tau) on [0, tau_max] with slope -2 pi w_p (exact
     envelope derivative), plus linear interpolants of the radius and the pitch angle."""
     nodes = np.linspace(0.0, tau_max, N_SUPERHELIX)
     f, w, r, al = superhelix(nodes, Kb, kT, d, c)
-    return _Hermite(nodes, f, -TWO_PI * w), nodes, r, al
+    return CubicHermite(nodes, f, -TWO_PI * w), nodes, r, al
 
 
 def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
