@@ -32,6 +32,24 @@ def test_refused_outside_the_range(model, force, length, match):
         model.curve(force, [0.0, 1.0], {"length": length})
 
 
+def test_diameter_below_the_hard_core_range_is_refused(model):
+    # d -> 0 let the superhelix collapse (r -> 0, writhe per length diverging): at d = 0
+    # the curve had been flat at 630 nm with 2.5 pN nm of torque from 5 turns on
+    with pytest.raises(ParameterError, match=r"diameter must lie in \[1, 20\] nm"):
+        model.curve(2.0, [0.0, 1.0], {"diameter": 0.5})
+
+
+def test_plateau_torque_rises_with_the_hard_core(model):
+    # a thicker superhelix needs a larger torque to hold its writhe, and its lower writhe
+    # per length makes the post-buckling slope steeper (Marko-Siggia; here d = 1-8 nm)
+    t = np.arange(0.0, 17.0 + 1e-9, 0.25)
+    rows = [model.curve(2.0, t, {"diameter": d}).transition() for d in (1.0, 2.0, 4.0, 8.0)]
+    plateau = [r["plateau_torque_pNnm"] for r in rows]
+    slope = [r["post_buckling_slope_nm_per_turn"] for r in rows]
+    assert all(np.isfinite(plateau)) and all(np.diff(plateau) > 1.0)
+    assert all(np.diff(slope) < -2.0)
+
+
 @pytest.mark.parametrize("force, length", [
     (0.25, 750.0), (0.3, 750.0), (0.3, 3000.0), (0.5, 375.0), (1.0, 200.0), (1.0, 3000.0),
     (2.0, 375.0), (4.0, 10000.0), (10.0, 750.0),

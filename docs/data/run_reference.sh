@@ -23,3 +23,13 @@ plectoneme simulate --force 4 --length 750 --turns 9 9.5 9.75 10 10.25 10.5 10.7
 plectoneme simulate --force 2 --length 1500 --turns 0 3 6 9 11 12 12.5 13 13.25 13.5 13.75 14 14.25 14.5 15 16 17 18 19 20 21 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F2_L1500 > $RUNS/F2_L1500.log 2>&1
 # F1_L1500: 20 points
 plectoneme simulate --force 1 --length 1500 --turns 0 2 4 6 7 8 8.5 8.75 9 9.25 9.5 9.75 10 10.5 11 12 13 14 15 16 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F1_L1500 > $RUNS/F1_L1500.log 2>&1
+# F2_L375 and F0.5_L750 (third session of 2026-12-16, 19:00 UTC on): the length and force
+# ends of issue 11's dependence figure
+# F2_L375: 18 points
+plectoneme simulate --force 2 --length 375 --turns 0 1 2 3 3.5 3.75 4 4.25 4.5 4.75 5 5.25 5.5 6 7 8 9 10 --steps 1500000 --equilibrate 400000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F2_L375 > $RUNS/F2_L375.log 2>&1
+# F0.5_L750: 20 points
+plectoneme simulate --force 0.5 --length 750 --turns 0 1 2 2.5 2.75 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 6 6.5 7 8 9 10 --steps 1500000 --equilibrate 400000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F0.5_L750 > $RUNS/F0.5_L750.log 2>&1
+# F2_L1500_transition and F1_L1500_transition: finer and 2x longer ladders across the
+# 1500-nm transitions, whose main-ladder points there were flagged (as at 3 and 4 pN)
+plectoneme simulate --force 2 --length 1500 --turns 12 12.5 12.75 13 13.25 13.5 13.75 14 14.5 15 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F2_L1500_transition > $RUNS/F2_L1500_transition.log 2>&1
+plectoneme simulate --force 1 --length 1500 --turns 8 8.5 8.75 9 9.25 9.5 9.75 10 10.5 11 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F1_L1500_transition > $RUNS/F1_L1500_transition.log 2>&1

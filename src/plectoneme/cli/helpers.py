@@ -157,7 +157,8 @@ class Quantity:
         ok = math.isfinite(x) and (x > self.lower if self.lower_open else x >= self.lower) \
             and x <= self.upper
         if not ok:
-            raise ParameterError(f"{self.name} must lie in {self.range_text()} {self.unit}, "
+            unit = f" {self.unit}" if self.unit else ""
+            raise ParameterError(f"{self.name} must lie in {self.range_text()}{unit}, "
                                  f"got {value!r}")
         return x
 

@@ -36,8 +36,9 @@ class ParamSpec:
         except (TypeError, ValueError):
             raise ParameterError(f"{self.name} must be a number, got {value!r}") from None
         if not (math.isfinite(x) and self.lower <= x <= self.upper):
+            unit = f" {self.unit}" if self.unit else ""
             raise ParameterError(
-                f"{self.name} must lie in [{self.lower:g}, {self.upper:g}] {self.unit}, got {value!r}"
+                f"{self.name} must lie in [{self.lower:g}, {self.upper:g}]{unit}, got {value!r}"
             )
         return x
 

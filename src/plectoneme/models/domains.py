@@ -109,6 +109,9 @@ MIN_STRETCH = 2.5
 #: give monotonic hat curves up to 15 pN, validated against the simulation at 1-4 pN)
 MAX_FORCE_PN = 10.0
 MIN_LENGTH_LAMBDAS = 12.0
+#: smallest hard-core diameter (nm): the superhelix needs a hard core (phantom strands have
+#: no plectoneme); bare DNA is 2 nm, effective diameters 2.5-20 nm with salt
+MIN_DIAMETER_NM = 1.0
 
 
 # ----------------------------------------------------------------------------------------
@@ -730,7 +733,11 @@ class Domains(Model):
 
     name = "domains"
     specs = COMMON + (
-        ParamSpec("diameter", 4.0, "nm", 0.0, 20.0, "hard-core diameter d of the strands"),
+        # below MIN_DIAMETER_NM the superhelix minimisation degenerates (docs/models.md,
+        # "Range": d -> 0 lets r -> 0 with a diverging writhe per length; at d = 0 the
+        # curve was flat at 630 nm with 2.5 pN nm of torque from 5 turns on)
+        ParamSpec("diameter", 4.0, "nm", MIN_DIAMETER_NM, 20.0,
+                  "hard-core diameter d of the strands"),
         ParamSpec("confinement", DEFAULT_CONFINEMENT, "", 0.01, 5.0,
                   "effective constant c of the superhelix confinement free energy"),
         ParamSpec("loop_free_energy", DEFAULT_LOOP_FREE_ENERGY_KT, "kT", -40.0, 40.0,
