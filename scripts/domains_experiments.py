@@ -3,6 +3,7 @@
     PYTHONPATH=src python scripts/domains_experiments.py wall DEGREES
     PYTHONPATH=src python scripts/domains_experiments.py lnlp ALPHA [L0_NM]
     PYTHONPATH=src python scripts/domains_experiments.py discrete [B_NM]
+    PYTHONPATH=src python scripts/domains_experiments.py family FORCE TORQUE
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
 the two constants on the F = 2 pN, L = 750 nm reference sweep exactly as
@@ -19,6 +20,16 @@ scripts/calibrate_domains.py does, and prints the six summary quantities at 1-4 
   (segment B_NM, default 3 nm: ``simulation.reference.discrete_twisted_wlc``, Kb = 205,
   300 K) instead of the continuum's W1, tabulated at each force on 50 torques (~1 min):
   the model for the simulated molecule rather than for DNA.
+
+``family`` is not a recalibration: it prints the Coyne family (Purohit eqs. 8, 25; z2 = z3
+= 1, z1 = 2 m'^2 - 1) as a path from the straight chain (m' = 1) to the end loop at the
+torque TORQUE (m' = m* = TORQUE / (2 sqrt(Kb F))): for each shape m' its fixed-torque
+energy eps(m'; tau) = U(m') - 2 pi tau Wr(m'), U the bending plus force energy of the loop
+m', its writhe (2/pi) arccos m', extension deficit 4 lambda sqrt(1 - m'^2) and largest
+tangent angle arccos(2 m'^2 - 1).  d eps/dm' = 2 pi (tau_m' - tau) Wr'(m'), so the end
+loop is the top of this path (a saddle); at fixed dLk too, unless the twist's restoring
+term wins, (2 pi Kt / L) |Wr'(m*)| > 2 sqrt(Kb F), i.e. L < pi Kt |Wr'| / sqrt(Kb F), about
+50 nm at 2 pN (at 750 nm it is 15 times too weak).
 
 Nothing here changes the model's defaults.
 """
@@ -111,7 +122,41 @@ def use_discrete(b: float) -> None:
     D.max_torque = lambda F, Kb, kT_: 0.75 * 2 * math.sqrt(Kb * F)  # type: ignore[assignment]
 
 
+def coyne_family(force: float, tau: float, Kb: float = 205.0, T: float = 300.0) -> list[dict]:
+    """The Coyne family m' in [m*, 1) at force and torque tau (see the module docstring)."""
+    from plectoneme.units import KB_PN_NM_PER_K
+
+    kT = KB_PN_NM_PER_K * T
+    q = math.sqrt(Kb * force)
+    lam = math.sqrt(Kb / force)
+
+    def eps0(m: float) -> float:  # fixed-torque energy of the loop m at its own torque
+        return 8.0 * q * (math.sqrt(1.0 - m * m) - m * math.acos(m))
+
+    def wr(m: float) -> float:
+        return 2.0 / math.pi * math.acos(m)
+
+    ms = tau / (2.0 * q)
+    rows = []
+    for mp in sorted({ms, 0.6, 0.65, 1.0 / math.sqrt(2.0), 0.8, 0.9}):
+        if mp < ms:
+            continue
+        U = eps0(mp) + 2.0 * math.pi * (2.0 * mp * q) * wr(mp)
+        e = U - 2.0 * math.pi * tau * wr(mp)
+        dz = 4.0 * lam * math.sqrt(1.0 - mp * mp)
+        rows.append({"m": mp, "eps_kT": e / kT, "writhe": wr(mp), "deficit_nm": dz,
+                     "nm_per_turn": dz / wr(mp),
+                     "theta_max_deg": math.degrees(math.acos(2.0 * mp * mp - 1.0))})
+    return rows
+
+
 def main(argv: list[str]) -> int:
+    if argv and argv[0] == "family" and len(argv) == 3:
+        for r in coyne_family(float(argv[1]), float(argv[2])):
+            print(f"m' = {r['m']:.3f}: eps {r['eps_kT']:.2f} kT, writhe {r['writhe']:.3f}, "
+                  f"deficit {r['deficit_nm']:.1f} nm ({r['nm_per_turn']:.1f} nm/turn), "
+                  f"largest tangent angle {r['theta_max_deg']:.0f} deg")
+        return 0
     if not argv or argv[0] not in ("wall", "lnlp", "discrete") or \
             (argv[0] != "discrete" and len(argv) < 2):
         print(__doc__)
