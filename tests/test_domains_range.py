@@ -104,3 +104,32 @@ def test_stretched_state_torque_limit():
     # the model's torque grid stops there
     p = get_model("domains").domain_params(2.0, None)
     assert D.tables(p)["tau"][-1] == pytest.approx(W.max_torque(2.0, 205.0, KT))
+
+
+def test_points_in_blocks_equal_one_block(model, monkeypatch):
+    # per-point results do not depend on how the points are split into blocks
+    t = np.arange(0.0, 12.0, 0.25)
+    whole = model.solve(2.0, t, with_division=False, states=True)
+    monkeypatch.setattr(D, "BLOCK_ENTRIES", 1000)  # a few points per block
+    parts = model.solve(2.0, t, with_division=False, states=False)
+    assert "_P" not in parts
+    for k in ("extension_nm", "torque_pNnm", "free_energy", "p_buckled", "extension_std_nm"):
+        np.testing.assert_allclose(parts[k], whole[k], rtol=1e-9, atol=1e-9)
+
+
+def test_per_state_arrays_are_refused_beyond_their_budget(model, monkeypatch):
+    monkeypatch.setattr(D, "MAX_STATE_ENTRIES", 10_000)
+    with pytest.raises(ParameterError, match="states=False"):
+        model.solve(2.0, np.arange(0.0, 20.0, 0.01))
+    # HatCurve does not need them: any number of points
+    assert np.isfinite(model.curve(2.0, np.arange(0.0, 5.0, 0.01)).extension_nm).all()
+
+
+def test_long_molecule_plateau_is_smooth(model):
+    # the Lp quadrature resolves the plateau's Gaussian in Lp at any length (lp_width):
+    # with fixed L/40 steps (250 nm at 10 um, against a 63-nm wide Gaussian) the plateau
+    # torque oscillated by 0.4 pN nm with a period of 6 turns
+    t = np.arange(84.0, 92.0, 0.25)
+    c = model.curve(2.0, t, {"length": 10000.0})
+    assert np.ptp(c.torque_pNnm) < 0.05
+    assert np.all(np.diff(c.extension_nm) < 0) and np.abs(np.diff(c.extension_nm, 2)).max() < 0.5

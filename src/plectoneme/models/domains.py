@@ -507,12 +507,31 @@ LP_FINE_STEP = 5.0
 LP_FINE_MAX = 150.0
 
 
-def lp_grid(L: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Nodes of the Lp integral on [0, L], their trapezoid weights and cells (lo, hi)."""
+def lp_width(p: DomainParams, w_max: float) -> float:
+    """Smallest width (nm) of a state's Lp distribution at fixed dLk: a domain that grows by
+    dLp moves (w_p - w_s) dLp turns out of the twist, at the twist's cost
+    pi (dLk)^2 / chi, chi = L / (2 pi Kt) (turns per pN nm; the stretched part's writhe only
+    widens it), so sigma_Lp = sqrt(kT chi / 2 pi) / (w_p - w_s) >= sqrt(kT chi / 2 pi) / w_max
+    with w_max the largest superhelix writhe per length of the tables (17 nm at 2 pN,
+    750 nm, where the plateau's Gaussian is 17.4 nm wide; 10 um: 63 nm)."""
+    chi = p.length / (TWO_PI * p.twist_modulus)
+    return math.sqrt(p.kT * chi / TWO_PI) / max(w_max, 1e-9)
+
+
+def lp_grid(L: float, h_max: float = math.inf
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Nodes of the Lp integral on [0, L], their trapezoid weights and cells (lo, hi).
+
+    LP_FINE_STEP nm up to LP_FINE_MAX, then steps of at most min(L / N_LP, h_max): with
+    h_max = lp_width the trapezoid rule resolves every state's Gaussian in Lp (its error
+    on a Gaussian of width sigma sampled every h is ~exp(-2 pi^2 sigma^2 / h^2), 3e-9 at
+    h = sigma; before, the fixed L / 40 steps, 250 nm at 10 um against sigma = 63 nm, made the
+    plateau torque oscillate by 0.4 pN nm with a period of 6 turns).
+    """
     fine_max = min(LP_FINE_MAX, L)
     fine = np.arange(0.0, fine_max + 1e-9, LP_FINE_STEP)
     if fine_max < L:
-        nc = max(math.ceil((L - fine[-1]) / (L / N_LP)), 1)
+        nc = max(math.ceil((L - fine[-1]) / min(L / N_LP, h_max)), 1)
         grid = np.concatenate([fine, np.linspace(fine[-1], L, nc + 1)[1:]])
     else:
         grid = fine
@@ -522,12 +541,12 @@ def lp_grid(L: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     return grid, hi - lo, lo, hi
 
 
-def _states(p: DomainParams, lam: float) -> tuple[np.ndarray, ...]:
+def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.ndarray, ...]:
     """State grid: n (domains), Lp (nm), ln W_n(Lp) + ln(quadrature weight), Lfree (nm),
-    and each node's cell (lo, hi) of the Lp integral."""
+    and each node's cell (lo, hi) of the Lp integral (coarse steps at most h_max nm)."""
     L = p.length
     lx = 2.0 * LOOP_CUT_S1[0] * lam      # excluded length per domain (planar end loop)
-    grid, wq, glo, ghi = lp_grid(L)
+    grid, wq, glo, ghi = lp_grid(L, h_max)
     ns, lps, lnw, lfree, los, his = [0.0], [0.0], [0.0], [L], [0.0], [0.0]
     for n in range(1, MAX_DOMAINS + 1):
         free = L - grid - (n + 1) * lx
@@ -551,21 +570,55 @@ def _states(p: DomainParams, lam: float) -> tuple[np.ndarray, ...]:
             np.array(his))
 
 
-def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True
-          ) -> dict[str, np.ndarray]:
+#: the per-point part of solve() works on (states x points) arrays; the points are taken in
+#: blocks of at most this many state-point pairs (peak memory ~50 MB; before, 10001 points
+#: at 10 um took 4.4 GB), so memory does not grow with the number of points
+BLOCK_ENTRIES = 200_000
+#: solve(..., states=True) returns (states x points) arrays: refused beyond this many entries
+#: (160 MB each); per-point results (states=False, as HatCurve uses) have no limit
+MAX_STATE_ENTRIES = 20_000_000
+
+
+def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True,
+          states: bool = True) -> dict[str, np.ndarray]:
     """Z(dLk) by eqs. (D1)-(D3) at |turns|; state averages (see module docstring).
 
     ``with_division``: also the division of the linking number (twist_turns,
-    writhe_stretched_turns, writhe_plectoneme_turns, writhe_loops_turns).
+    writhe_stretched_turns, writhe_plectoneme_turns, writhe_loops_turns).  ``states``: also
+    the per-state arrays (``_P``, ``_ext_state``, ...: rows are the states kept at these
+    points) for ``extension_distribution``; without them the points are solved in blocks
+    of BLOCK_ENTRIES state-point pairs and memory stays bounded for any number of points.
     """
-    kT, F = p.kT, p.force
-    lam = math.sqrt(p.bend_modulus / F)
+    lam = math.sqrt(p.bend_modulus / p.force)
     T = tables(p)
-    tau = T["tau"]
-    n, Lp, lnW, lfree, cell_lo, cell_hi = _states(p, lam)
+    st = _states(p, lam, lp_width(p, float(np.max(T["w_p"]))))
+    n, Lp = st[0], st[1]
     # linking number of every state along the tau grid (rows: states)
     Lk = T["a"][None, :] + Lp[:, None] * T["b"][None, :] + n[:, None] * T["c"][None, :]
     Lk = np.maximum.accumulate(Lk, axis=1)  # guard: dLk/dtau >= 0 (Legendre needs convexity)
+    turns = np.asarray(turns, float)
+    R = n.size
+    if states:
+        if R * turns.size > MAX_STATE_ENTRIES:
+            raise ParameterError(
+                f"turns: at most {max(MAX_STATE_ENTRIES // R, 1)} points per call with the "
+                f"per-state arrays ({R} states at length {p.length:g} nm, force {p.force:g} pN); "
+                f"got {turns.size}: ask for fewer points, or for states=False (per-point "
+                "results only, any number of points)")
+        return _solve_points(p, T, st, Lk, lam, turns, with_division, True)
+    size = max(BLOCK_ENTRIES // R, 1)
+    parts = [_solve_points(p, T, st, Lk, lam, turns[i:i + size], with_division, False)
+             for i in range(0, turns.size, size)]
+    return {k: np.concatenate([q[k] for q in parts]) for k in parts[0]}
+
+
+def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, ...],
+                  Lk: np.ndarray, lam: float, turns: np.ndarray, with_division: bool,
+                  states: bool) -> dict[str, np.ndarray]:
+    """solve() at one block of points (T, st, Lk: the tables, states and their Lk(tau))."""
+    kT, F = p.kT, p.force
+    tau = T["tau"]
+    n, Lp, lnW, lfree, cell_lo, cell_hi = st
     dtau = tau[1] - tau[0]
     da, db, dc = (np.gradient(T[k], dtau) for k in ("a", "b", "c"))
     target = np.abs(turns)
@@ -687,7 +740,7 @@ def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True
     ext_u = np.where(1.0 - p_b > 1e-12, ext_u, np.nan)
     G_tot = -kT * (np.log(np.where(ok, Z, 1.0)) + top_safe)
     nan = np.nan
-    return {
+    out = {
         "extension_nm": np.where(ok, ext, nan), "torque_pNnm": np.where(ok, torque, nan),
         "free_energy": np.where(ok, G_tot, nan), "p_buckled": np.where(ok, p_b, nan),
         "mean_domains": np.where(ok, (P * nd_det).sum(axis=0), nan),
@@ -701,10 +754,11 @@ def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True
         "ok": ok, **division,
         "free_lambdas": np.where(ok, (P * lfree[:, None]).sum(axis=0) / lam, nan),
         "p_max_domains": np.where(ok, (P * (n[:, None] >= MAX_DOMAINS)).sum(axis=0), nan),
-        # for distributions
-        "_P": P, "_ext_state": ext_s, "_var_state": var_in, "_n": n, "_Lp": Lp,
-        "_torque_state": torque_state, "_detected_state": q,
     }
+    if states:  # for distributions
+        out.update({"_P": P, "_ext_state": ext_s, "_var_state": var_in, "_n": n, "_Lp": Lp,
+                    "_torque_state": torque_state, "_detected_state": q})
+    return out
 
 
 def extension_distribution(result: Mapping[str, np.ndarray], index: int,
@@ -786,16 +840,16 @@ class Domains(Model):
 
     def solve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None,
-              with_division: bool = True) -> dict[str, np.ndarray]:
+              with_division: bool = True, states: bool = True) -> dict[str, np.ndarray]:
         t = np.asarray(turns, dtype=float)
         if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
             raise ParameterError("turns must be a non-empty 1-D list of finite numbers")
-        return solve(self.domain_params(force, params), t, with_division)
+        return solve(self.domain_params(force, params), t, with_division, states)
 
     def curve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None) -> HatCurve:
         t = np.asarray(turns, dtype=float)
-        r = dict(self.solve(force, t, params, with_division=False))
+        r = dict(self.solve(force, t, params, with_division=False, states=False))
         _mark_out_of_range(r, t, force, self.resolve(params)["bend_modulus"])
         sign = np.where(t < 0, -1.0, 1.0)
         pb = r["p_buckled"]
