@@ -97,9 +97,11 @@ def _summary_of(points: list[dict]) -> dict:
 
 
 def main(argv: list[str]) -> int:
-    """Merge the runs of each condition F{F}_L{L} (the main ladder and, where one was run,
-    a finer ``_transition`` ladder, whose points take precedence at the turns both have:
-    better swaps across the transition), write the tables and print the reference table."""
+    """Merge the runs of each condition F{F}_L{L} (the main ladder and, where they were run,
+    supplementary ladders ``F{F}_L{L}_SUFFIX``: a finer ``_transition`` ladder, better swaps
+    across the transition, and a longer ``_plateau`` ladder, applied in that order: a later
+    ladder's points take precedence at the turns it shares with an earlier one), write the
+    tables and print the reference table."""
     runs = Path(argv[1]) if len(argv) > 1 else Path("/work/runs")
     table = ["| condition | " + " | ".join(q[1] for q in QUANT) + " | mean domains (plateau) |",
              "|---|" + "---|" * (len(QUANT) + 1)]
@@ -107,9 +109,11 @@ def main(argv: list[str]) -> int:
     conditions: dict[str, list[Path]] = {}
     for d in sorted(runs.glob("F*_L*")):
         if d.is_dir() and (d / "summary.csv").exists():
-            conditions.setdefault(d.name.replace("_transition", ""), []).append(d)
+            conditions.setdefault("_".join(d.name.split("_")[:2]), []).append(d)
+    order = {"": 0, "transition": 1, "plateau": 2}
     for name, dirs in sorted(conditions.items()):
-        dirs.sort(key=lambda d: d.name.endswith("_transition"))  # the finer ladder last
+        # the main ladder first, then the supplementary ones (unknown suffixes after them)
+        dirs.sort(key=lambda d: (order.get("_".join(d.name.split("_")[2:]), 3), d.name))
         merged: dict[float, dict] = {}
         hists: dict[float, list[str]] = {}
         for d in dirs:
