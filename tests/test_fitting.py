@@ -334,6 +334,15 @@ def test_more_free_parameters_than_points():
         fit_hat_curves(data, "marko2007", free="bend_modulus,twist_modulus,length")
 
 
+def test_too_few_points_after_skipped_rows_says_which_rows(tmp_path):
+    # a row without a value is skipped with a note; when that leaves too few points the
+    # refusal says so (it had said "2 residuals" for a 3-row file without a reason)
+    path = tmp_path / "d.csv"
+    path.write_text("force_pN,turns,extension_nm\n2,0,670\n2,1,nan\n2,2,668\n")
+    with pytest.raises(ParameterError, match=r"2 residuals .*skipped.*data rows 2"):
+        fit_hat_curves(load_hat_data(path), "marko2007", free="bend_modulus,twist_modulus")
+
+
 # --------------------------------------------------------------------------------------
 # data files
 # --------------------------------------------------------------------------------------

@@ -617,8 +617,9 @@ def fit_hat_curves(data: HatData, model: str = "marko2007",
     k = len(free_names)
     n_res = data.n_points * (2 if use_torque else 1)
     if n_res <= k:
+        skipped = f" ({'; '.join(data.notes)})" if data.notes else ""
         raise ParameterError(f"{n_res} residuals for {k} free parameters: need more data "
-                             "points than free parameters")
+                             f"points than free parameters{skipped}")
     errors_known = data.has_errors
     scale = (not errors_known) if scale_covar is None else bool(scale_covar)
     err = data.extension_err_nm if data.extension_err_nm is not None else \
