@@ -3,12 +3,13 @@
     PYTHONPATH=src python scripts/domains_experiments.py wall DEGREES
     PYTHONPATH=src python scripts/domains_experiments.py lnlp ALPHA [L0_NM]
     PYTHONPATH=src python scripts/domains_experiments.py discrete [B_NM]
+    PYTHONPATH=src python scripts/domains_experiments.py floor NM
     PYTHONPATH=src python scripts/domains_experiments.py family FORCE TORQUE
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
 the two constants on the F = 2 pN, L = 750 nm reference sweep exactly as
 scripts/calibrate_domains.py does, and prints the six summary quantities at 1-4 pN
-(750 nm) on a 0.05-turn grid:
+(750 nm), at 0.5 pN (750 nm), 2 pN (375 nm) and 1, 2 pN (1500 nm) on a 0.05-turn grid:
 
 * ``wall``: the stretched part's wall of eq. (W1) at DEGREES instead of 90 (the table is
   rebuilt on a coarser 60 x 70 grid, ~10 s);
@@ -19,7 +20,11 @@ scripts/calibrate_domains.py does, and prints the six summary quantities at 1-4 
 * ``discrete``: the stretched part's twist term from the simulator's own discrete chain
   (segment B_NM, default 3 nm: ``simulation.reference.discrete_twisted_wlc``, Kb = 205,
   300 K) instead of the continuum's W1, tabulated at each force on 50 torques (~1 min):
-  the model for the simulated molecule rather than for DNA.
+  the model for the simulated molecule rather than for DNA;
+* ``floor``: the superhelix a detected domain needs at least (DETECT_MIN_SUPERHELIX_NM,
+  default 12 nm from the simulation's detector on an ideal domain with a circular loop):
+  0 is the first version's contour rule alone ("lollipop"), 24 nm about the count with no
+  contact at all from the loop and its neck (an upper bracket for the loop's shape).
 
 ``family`` is not a recalibration: it prints the Coyne family (Purohit eqs. 8, 25; z2 = z3
 = 1, z1 = 2 m'^2 - 1) as a path from the straight chain (m' = 1) to the end loop at the
@@ -38,6 +43,7 @@ from __future__ import annotations
 
 import math
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -157,12 +163,14 @@ def main(argv: list[str]) -> int:
                   f"deficit {r['deficit_nm']:.1f} nm ({r['nm_per_turn']:.1f} nm/turn), "
                   f"largest tangent angle {r['theta_max_deg']:.0f} deg")
         return 0
-    if not argv or argv[0] not in ("wall", "lnlp", "discrete") or \
+    if not argv or argv[0] not in ("wall", "lnlp", "discrete", "floor") or \
             (argv[0] != "discrete" and len(argv) < 2):
         print(__doc__)
         return 2
     if argv[0] == "wall":
         use_wall(float(argv[1]))
+    elif argv[0] == "floor":
+        D.DETECT_MIN_SUPERHELIX_NM = float(argv[1])
     elif argv[0] == "lnlp":
         use_lnlp(float(argv[1]), float(argv[2]) if len(argv) > 2 else 10.0)
     else:
@@ -172,9 +180,13 @@ def main(argv: list[str]) -> int:
           f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")
     prm = {"confinement": r["confinement"], "loop_free_energy": r["loop_free_energy_kT"]}
     model = get_model("domains")
-    for F in (1.0, 2.0, 3.0, 4.0):
-        s = model.curve(F, np.arange(0.0, 22.0, 0.05), prm).transition()
-        print(f"  F = {F:g} pN: " + ", ".join(f"{q} {s[q]:.2f}" for q in QUANT))
+    for F, L in ((1.0, 750.0), (2.0, 750.0), (3.0, 750.0), (4.0, 750.0), (0.5, 750.0),
+                 (2.0, 375.0), (1.0, 1500.0), (2.0, 1500.0)):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            s = model.curve(F, np.arange(0.0, 22.0 * L / 750.0, 0.05),
+                            dict(prm, length=L)).transition()
+        print(f"  F = {F:g} pN, L = {L:g} nm: " + ", ".join(f"{q} {s[q]:.2f}" for q in QUANT))
     return 0
 
 

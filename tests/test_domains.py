@@ -281,3 +281,23 @@ def test_models_import_without_scipy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          env=env)
     assert out.stdout.strip() == "[]"
+
+
+def test_a_curl_is_not_buckled_at_low_force():
+    # at 0.5 pN the end loop alone is 73 nm of contour, beyond the 54-nm contour rule: the
+    # first version counted every curl as buckled; a curl makes no contact of its own
+    # (tests/simulation/test_detector_domains_model.py), so a detected domain needs
+    # DETECT_MIN_SUPERHELIX_NM of superhelix. Only the observable changes.
+    t = np.arange(0.0, 6.0, 0.25)
+    new = get_model("domains").solve(0.5, t, states=False)
+    old = get_model("domains", detector="lollipop").solve(0.5, t, states=False)
+    for k in ("extension_nm", "torque_pNnm", "free_energy"):
+        np.testing.assert_allclose(new[k], old[k], rtol=1e-12)
+    rising = (t >= 1.75) & (t <= 4.0)  # P(buckled) 1e-3 .. 0.99
+    assert np.all(new["p_buckled"][rising] < old["p_buckled"][rising] - 5e-4)
+    assert np.all(new["p_buckled"] <= old["p_buckled"] + 1e-12)
+    # buckling (P = 1/2) moves later by about a quarter turn
+    tb = [float(np.interp(0.5, r["p_buckled"], t)) for r in (new, old)]
+    assert 0.1 < tb[0] - tb[1] < 0.5
+    with pytest.raises(ParameterError, match="detector must be one of"):
+        get_model("domains", detector="contacts")

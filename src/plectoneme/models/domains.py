@@ -78,8 +78,8 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
                         1.74080, 1.71803, 1.69117, 1.65841, 1.61606])
 
 #: calibrated effective constants (docs/models.md, "domains: calibration")
-DEFAULT_CONFINEMENT = 0.538
-DEFAULT_LOOP_FREE_ENERGY_KT = -1.98
+DEFAULT_CONFINEMENT = 0.537
+DEFAULT_LOOP_FREE_ENERGY_KT = -1.97
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
@@ -338,14 +338,32 @@ def min_detected_contour(min_separation: float = DETECTOR_MIN_SEPARATION_NM,
 #: the detector's smallest domain (min_detected_contour(), tip on a vertex), nm
 DETECT_MIN_CONTOUR_NM = 54.0
 
+#: how a domain is detected (docs/models.md, "What counts as buckled"):
+#: "superhelix" (default): its contour, loop included, reaches detect_min_contour AND it has
+#: at least DETECT_MIN_SUPERHELIX_NM of superhelix, since the end loop makes no contact of
+#: its own (a Coyne loop's legs are 15-22 nm apart at 0.5-4 pN, the contact distance is
+#: 10 nm: a bare curl is never detected, tests/simulation/test_detector_domains_model.py);
+#: "lollipop": the contour rule alone (the first version; every curl with a loop of
+#: >= 54 nm, i.e. F <~ 0.9 pN, counted as buckled)
+DETECTORS = ("superhelix", "lollipop")
+#: superhelix contour (both strands) a detected domain needs at least: two vertices per
+#: strand (b = 3 nm).  From the simulation's own detector on an ideal domain (a circular
+#: loop of contour l1 between two strands of a 2.55 nm, 64 degree superhelix, K vertices
+#: each): detected from K = 2 for l1 >= 41 nm, and from the contour rule's K below
+#: (l1 = 15-40 nm: detected at contours of 53-58 nm, the rule says 54)
+DETECT_MIN_SUPERHELIX_NM = 12.0
+
 
 def detected_domains(n: np.ndarray, Lp: np.ndarray, loop_length: np.ndarray,
-                     min_contour: float, cell: tuple[np.ndarray, np.ndarray] | None = None
-                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                     min_contour: float, cell: tuple[np.ndarray, np.ndarray] | None = None,
+                     rule: str = "superhelix") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Detector statistics of a state of n domains of total superhelix length Lp.
 
     The n domain lengths Lp_i are uniform on the simplex sum Lp_i = Lp (the W_n measure);
-    domain i is detected when loop_length + Lp_i >= min_contour, i.e. Lp_i >= a. Returns
+    domain i is detected when Lp_i >= a: a = min_contour - loop_length (rule "lollipop":
+    its contour, loop included, reaches min_contour), a = max(min_contour - loop_length,
+    DETECT_MIN_SUPERHELIX_NM) (rule "superhelix"); min_contour = 0 counts every domain
+    under both rules. Returns
     (probability that at least one domain is detected, mean number detected, mean detected
     contour loop_length + Lp_i summed over detected domains).  n and Lp: one value per
     state (shape (R,)); loop_length: (R,) or (R, P), a value per state and point; the
@@ -365,7 +383,14 @@ def detected_domains(n: np.ndarray, Lp: np.ndarray, loop_length: np.ndarray,
     Lp = np.asarray(Lp, float).reshape(-1)
     ell = np.asarray(loop_length, float)
     ell = ell[:, None] if ell.ndim == 1 else ell.reshape(n.size, ell.shape[-1])
-    a = min_contour - ell
+    if min_contour <= 0.0:
+        a = -ell  # every domain counts
+    elif rule == "superhelix":
+        a = np.maximum(min_contour - ell, DETECT_MIN_SUPERHELIX_NM)
+    elif rule == "lollipop":
+        a = min_contour - ell
+    else:
+        raise ParameterError(f"detector must be one of {', '.join(DETECTORS)}, got {rule!r}")
     q = np.zeros(ell.shape)
     nd = np.zeros(ell.shape)
     cont = np.zeros(ell.shape)
@@ -431,6 +456,7 @@ class DomainParams:
     loop_free_energy: float  # kT
     detect_min_contour: float = 0.0  # nm; a domain shorter than this counts as unbuckled
     stretched: str = "exact"  # twist part of the stretched chain: "exact" (W1) or "moroz-nelson"
+    detector: str = "superhelix"  # how a domain is detected (DETECTORS)
 
     @property
     def kT(self) -> float:
@@ -730,7 +756,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     # buckled"): a domain is detected when its contour, end loop included, reaches
     # p.detect_min_contour; the division of Lp among the n domains is uniform (W_n)
     q, nd_det, contour_det = detected_domains(n, Lp, ell_s, p.detect_min_contour,
-                                              (cell_lo, cell_hi))
+                                              (cell_lo, cell_hi), p.detector)
     q = np.where(inside, q, 0.0)
     p_b = (P * q).sum(axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -797,16 +823,19 @@ class Domains(Model):
         ParamSpec("loop_free_energy", DEFAULT_LOOP_FREE_ENERGY_KT, "kT", -40.0, 40.0,
                   "effective free energy added to each end loop"),
         ParamSpec("detect_min_contour", DETECT_MIN_CONTOUR_NM, "nm", 0.0, 1000.0,
-                  "a domain counts as buckled when its contour (end loop included) reaches "
-                  "this: the simulation detector's smallest domain (0: every domain counts); "
-                  "a definition of the observable, not a fitted constant"),
+                  "with detector='lollipop': a domain counts as buckled when its contour "
+                  "(end loop included) reaches this; 0: every domain counts (both detector "
+                  "rules); a definition of the observable, not a fitted constant"),
     )
 
-    def __init__(self, stretched: str = "exact"):
+    def __init__(self, stretched: str = "exact", detector: str = "superhelix"):
         if stretched not in STRETCHED:
             raise ParameterError(f"stretched must be one of {', '.join(STRETCHED)}, "
                                  f"got {stretched!r}")
-        self.options: dict[str, str] = {"stretched": stretched}
+        if detector not in DETECTORS:
+            raise ParameterError(f"detector must be one of {', '.join(DETECTORS)}, "
+                                 f"got {detector!r}")
+        self.options: dict[str, str] = {"stretched": stretched, "detector": detector}
 
     def domain_params(self, force: float, params: Mapping[str, object] | None) -> DomainParams:
         p = self.resolve(params)
@@ -836,7 +865,8 @@ class Domains(Model):
         return DomainParams(check_positive("force", force, "pN"), p["length"], p["bend_modulus"],
                             p["twist_modulus"], p["temperature"], p["diameter"],
                             p["confinement"], p["loop_free_energy"],
-                            p["detect_min_contour"], self.options["stretched"])
+                            p["detect_min_contour"], self.options["stretched"],
+                            self.options["detector"])
 
     def solve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None,
