@@ -56,7 +56,7 @@ def ideal_domain(loop_length: float, K: int, r: float = 2.55, alpha_deg: float =
             lo = R
     yc = -math.sqrt(R * R - r * r)
     a0 = math.atan2(-yc, -r)
-    n = int(round(loop_length / B))
+    n = round(loop_length / B)
     ang = a0 + np.arange(n + 1) * (loop_length / n) / R
     loop = np.stack([R * np.cos(ang), yc + R * np.sin(ang), 0.0 * ang], axis=-1)
     u = np.arange(1, K + 1) * B
@@ -71,7 +71,7 @@ def ideal_domain(loop_length: float, K: int, r: float = 2.55, alpha_deg: float =
 def test_detector_threshold_is_the_models(loop_length):
     # the smallest detected superhelix (K vertices per strand, 2 K b of contour) against the
     # model's a = max(54 nm - l1, DETECT_MIN_SUPERHELIX_NM): within one vertex per strand
-    first = next(K for K in range(0, 30)
+    first = next(K for K in range(30)
                  if detect_plectonemes(ideal_domain(loop_length, K), B, writhe=False))
     a = max(D.DETECT_MIN_CONTOUR_NM - loop_length, D.DETECT_MIN_SUPERHELIX_NM)
     assert abs(2 * B * first - a) <= 2 * B
