@@ -36,4 +36,4 @@ plectoneme simulate --force 2 --length 1500 --turns 12 12.5 12.75 13 13.25 13.5 
 # of the 12 main-ladder points were flagged not equilibrated and the torque rose by
 # 0.16 pN nm per turn (scripts/plateau_partition.py): is the rise the simulation's?
 plectoneme simulate --force 4 --length 750 --turns 11 12 13 14 15 16 17 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F4_L750_plateau > $RUNS/F4_L750_plateau.log 2>&1
-# (planned, not run in the session: F1_L1500_transition, turns 8 8.5 8.75 9 9.25 9.5 9.75 10 10.5 11, same settings)
+plectoneme simulate --force 1 --length 1500 --turns 8 8.5 8.75 9 9.25 9.5 9.75 10 10.5 11 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F1_L1500_transition > $RUNS/F1_L1500_transition.log 2>&1
