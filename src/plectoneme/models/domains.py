@@ -78,8 +78,8 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
                         1.74080, 1.71803, 1.69117, 1.65841, 1.61606])
 
 #: calibrated effective constants (docs/models.md, "domains: calibration")
-DEFAULT_CONFINEMENT = 0.537
-DEFAULT_LOOP_FREE_ENERGY_KT = -1.97
+DEFAULT_CONFINEMENT = 0.535
+DEFAULT_LOOP_FREE_ENERGY_KT = -2.46
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
