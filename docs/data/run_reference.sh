@@ -37,10 +37,10 @@ plectoneme simulate --force 2 --length 1500 --turns 12 12.5 12.75 13 13.25 13.5 
 # 750-nm transitions are rerun the same way (the calibration condition first)
 plectoneme simulate --force 2 --length 750 --turns 6.5 6.75 7 7.25 7.5 7.75 8 8.5 9 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F2_L750_transition > $RUNS/F2_L750_transition.log 2>&1
 plectoneme simulate --force 1 --length 750 --turns 4.25 4.5 4.75 5 5.25 5.5 5.75 6 6.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F1_L750_transition > $RUNS/F1_L750_transition.log 2>&1
-plectoneme simulate --force 2 --length 375 --turns 3.5 3.75 4 4.25 4.5 4.75 5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F2_L375_transition > $RUNS/F2_L375_transition.log 2>&1
 # F4_L750_plateau: 4x longer runs over the 4 pN post-buckling window (11-17 turns), where 11
 # of the 12 main-ladder points were flagged not equilibrated and the torque rose by
 # 0.16 pN nm per turn (scripts/plateau_partition.py): is the rise the simulation's?
 plectoneme simulate --force 4 --length 750 --turns 11 12 13 14 15 16 17 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F4_L750_plateau > $RUNS/F4_L750_plateau.log 2>&1
+plectoneme simulate --force 2 --length 375 --turns 3.5 3.75 4 4.25 4.5 4.75 5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F2_L375_transition > $RUNS/F2_L375_transition.log 2>&1
 # planned, not run (session time): F1_L1500_transition (turns 8-11, 6e6 + 1e6 moves, seed
 # 2027), and transition ladders of this length for 0.5, 3 and 4 pN
