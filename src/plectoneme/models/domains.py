@@ -823,9 +823,10 @@ class Domains(Model):
         ParamSpec("loop_free_energy", DEFAULT_LOOP_FREE_ENERGY_KT, "kT", -40.0, 40.0,
                   "effective free energy added to each end loop"),
         ParamSpec("detect_min_contour", DETECT_MIN_CONTOUR_NM, "nm", 0.0, 1000.0,
-                  "with detector='lollipop': a domain counts as buckled when its contour "
-                  "(end loop included) reaches this; 0: every domain counts (both detector "
-                  "rules); a definition of the observable, not a fitted constant"),
+                  "a domain counts as buckled when its contour (end loop included) reaches "
+                  "this and (detector 'superhelix', the default) it has >= 12 nm of "
+                  "superhelix; 0: every domain counts; a definition of the observable, not "
+                  "a fitted constant"),
     )
 
     def __init__(self, stretched: str = "exact", detector: str = "superhelix"):
