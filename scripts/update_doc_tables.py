@@ -104,20 +104,21 @@ out = subprocess.run(
 ).stdout
 lines = out.splitlines()
 cond = [l for l in lines if re.match(r"^F[\d.]+_L\d+: ", l)]
-t1 = [l for l in lines if l.startswith("| condition | ext0")]
-i1 = lines.index(t1[0])
-tab1 = []
-for l in lines[i1:]:
-    if not l.startswith("|"):
-        break
-    tab1.append(l)
-t2 = [l for l in lines if l.startswith("| condition | points")]
-i2 = lines.index(t2[0])
-tab2 = []
-for l in lines[i2:]:
-    if not l.startswith("|"):
-        break
-    tab2.append(l)
+
+
+def table_from(lines, header):
+    """The Markdown table of ``lines`` that starts with the line beginning ``header``."""
+    start = next(i for i, line in enumerate(lines) if line.startswith(header))
+    out = []
+    for line in lines[start:]:
+        if not line.startswith("|"):
+            break
+        out.append(line)
+    return out
+
+
+tab1 = table_from(lines, "| condition | ext0")
+tab2 = table_from(lines, "| condition | points")
 p = "docs/simulation.md"
 s = open(p).read()
 a = s.index("| condition | ext0 (nm) | buckling (turns) |")
