@@ -301,3 +301,35 @@ def test_a_curl_is_not_buckled_at_low_force():
     assert 0.1 < tb[0] - tb[1] < 0.5
     with pytest.raises(ParameterError, match="detector must be one of"):
         get_model("domains", detector="contacts")
+
+
+@pytest.mark.parametrize("F, L", [(0.5, 750.0), (2.0, 750.0), (4.0, 1500.0)])
+def test_skipping_improbable_domain_numbers_changes_nothing(monkeypatch, F, L):
+    """solve() takes n <= PRUNE_FIRST_N first and stops adding n once two blocks are below
+    PRUNE everywhere: against every n up to MAX_DOMAINS, the curve agrees to 1e-9."""
+    m = get_model("domains")
+    p = m.domain_params(F, {"length": L})
+    t = np.linspace(0.0, 25.0, 51)
+    fast = D.solve(p, t, states=False)
+    monkeypatch.setattr(D, "PRUNE_FIRST_N", D.MAX_DOMAINS)
+    full = D.solve(p, t, states=False)
+    for k in ("extension_nm", "torque_pNnm", "free_energy", "p_buckled", "mean_domains"):
+        a, b = fast[k], full[k]
+        assert np.array_equal(np.isnan(a), np.isnan(b)), k
+        ok = ~np.isnan(a)
+        assert np.allclose(a[ok], b[ok], rtol=1e-9, atol=1e-9), k
+
+
+def test_points_in_any_order_and_repeated(model):
+    """solve() works at the distinct |turns| and maps back: unsorted, repeated and mirrored
+    points get exactly the values they get alone."""
+    p = model.domain_params(2.0, None)
+    t = np.array([9.0, -3.0, 7.25, 3.0, 9.0, 0.0, -7.25, 12.5])
+    r = D.solve(p, t, states=True)
+    for i, ti in enumerate(t):
+        one = D.solve(p, np.array([abs(ti)]), states=False)
+        for k in ("extension_nm", "torque_pNnm", "p_buckled", "extension_std_nm"):
+            assert r[k][i] == pytest.approx(one[k][0], rel=1e-12, abs=1e-12), (k, ti)
+    assert r["_P"].shape == (r["_n"].size, t.size)
+    assert np.allclose(r["_P"].sum(axis=0), 1.0)
+    assert np.array_equal(r["_P"][:, 0], r["_P"][:, 4])

@@ -92,6 +92,9 @@ N_LP = 40
 MAX_DOMAINS = 12
 #: states whose probability stays below this at every point are dropped after Z is summed
 PRUNE = 1e-15
+#: solve() takes the states of n <= PRUNE_FIRST_N domains first, then further n only while
+#: their weight can exceed PRUNE
+PRUNE_FIRST_N = 3
 #: the model's range: the stretched chain left between the domains and the ends (Lfree of
 #: W_n, P-weighted) must be at least this many lambda = sqrt(Kb/F); below it the domains'
 #: end zones overlap and the positional measure's extension term (kT n (n+1) 1.9 lambda /
@@ -603,6 +606,37 @@ BLOCK_ENTRIES = 200_000
 #: solve(..., states=True) returns (states x points) arrays: refused beyond this many entries
 #: (160 MB each); per-point results (states=False, as HatCurve uses) have no limit
 MAX_STATE_ENTRIES = 20_000_000
+#: solve()'s outputs with one value per kept state (every other output has the points as
+#: its last axis)
+PER_STATE = ("_n", "_Lp")
+
+
+@lru_cache(maxsize=8)
+def _prepared(p: DomainParams) -> tuple[float, dict[str, Any], tuple[np.ndarray, ...],
+                                        np.ndarray, np.ndarray]:
+    """What solve() needs at every point, for one set of parameters (cached, read-only):
+    lambda, the tables, the state grid, each state's Lk(tau) and F_tau at the nodes."""
+    lam = math.sqrt(p.bend_modulus / p.force)
+    T = tables(p)
+    st = _states(p, lam, lp_width(p, float(np.max(T["w_p"]))))
+    n, Lp = st[0], st[1]
+    # linking number of every state along the tau grid (rows: states)
+    Lk = T["a"][None, :] + Lp[:, None] * T["b"][None, :] + n[:, None] * T["c"][None, :]
+    Lk = np.maximum.accumulate(Lk, axis=1)  # guard: dLk/dtau >= 0 (Legendre needs convexity)
+    # F_tau at the nodes by integrating -2 pi Lk(tau) with the trapezoid rule from tau = 0
+    # (dF_tau/dtau = -2 pi Lk, eq. D1), i.e. the integral of the same piecewise-linear Lk
+    # used between the nodes: F_tau(Lk) is then continuous across the nodes, so G(dLk) is
+    # C1 and dG/dLk = 2 pi tau* holds exactly (with the analytic node values it jumped by
+    # O(dtau^3 Lk'') at each node)
+    dtau = float(T["tau"][1] - T["tau"][0])
+    Fnode = np.empty_like(Lk)
+    Fnode[:, 0] = T["A"][0] + Lp * T["B"][0] + n * T["C"][0]
+    np.cumsum(-TWO_PI * 0.5 * dtau * (Lk[:, 1:] + Lk[:, :-1]), axis=1, out=Fnode[:, 1:])
+    Fnode[:, 1:] += Fnode[:, :1]
+    for arr in (*T.values(), *st, Lk, Fnode):
+        if isinstance(arr, np.ndarray):
+            arr.flags.writeable = False
+    return lam, T, st, Lk, Fnode
 
 
 def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True,
@@ -615,22 +649,31 @@ def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True,
     points) for ``extension_distribution``; without them the points are solved in blocks
     of BLOCK_ENTRIES state-point pairs and memory stays bounded for any number of points.
     """
-    lam = math.sqrt(p.bend_modulus / p.force)
-    T = tables(p)
-    st = _states(p, lam, lp_width(p, float(np.max(T["w_p"]))))
-    n, Lp = st[0], st[1]
-    # linking number of every state along the tau grid (rows: states)
-    Lk = T["a"][None, :] + Lp[:, None] * T["b"][None, :] + n[:, None] * T["c"][None, :]
-    Lk = np.maximum.accumulate(Lk, axis=1)  # guard: dLk/dtau >= 0 (Legendre needs convexity)
+    lam, T, st, Lk, Fnode = _prepared(p)
+    n = st[0]
     turns = np.asarray(turns, float)
     R = n.size
+    if states and R * turns.size > MAX_STATE_ENTRIES:
+        raise ParameterError(
+            f"turns: at most {max(MAX_STATE_ENTRIES // R, 1)} points per call with the "
+            f"per-state arrays ({R} states at length {p.length:g} nm, force {p.force:g} pN); "
+            f"got {turns.size}: ask for fewer points, or for states=False (per-point "
+            "results only, any number of points)")
+    # Z depends on |dLk| only (both chiralities are the same states): solve at the distinct
+    # |turns| and map back (a hat curve over -N..N is solved at half its points)
+    target, back = np.unique(np.abs(turns), return_inverse=True)
+    back = back.reshape(-1)
+    out = _solve_unique(p, T, st, (Lk, Fnode), lam, target, with_division, states)
+    return {k: (v if k in PER_STATE else v[..., back]) for k, v in out.items()}
+
+
+def _solve_unique(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, ...],
+                  Lk: tuple[np.ndarray, np.ndarray], lam: float, turns: np.ndarray, with_division: bool,
+                  states: bool) -> dict[str, np.ndarray]:
+    """solve() at distinct turns >= 0: with the per-state arrays in one piece, without them
+    in blocks of BLOCK_ENTRIES state-point pairs."""
+    R = st[0].size
     if states:
-        if R * turns.size > MAX_STATE_ENTRIES:
-            raise ParameterError(
-                f"turns: at most {max(MAX_STATE_ENTRIES // R, 1)} points per call with the "
-                f"per-state arrays ({R} states at length {p.length:g} nm, force {p.force:g} pN); "
-                f"got {turns.size}: ask for fewer points, or for states=False (per-point "
-                "results only, any number of points)")
         return _solve_points(p, T, st, Lk, lam, turns, with_division, True)
     size = max(BLOCK_ENTRIES // R, 1)
     parts = [_solve_points(p, T, st, Lk, lam, turns[i:i + size], with_division, False)
@@ -639,33 +682,110 @@ def solve(p: DomainParams, turns: np.ndarray, with_division: bool = True,
 
 
 def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, ...],
-                  Lk: np.ndarray, lam: float, turns: np.ndarray, with_division: bool,
-                  states: bool) -> dict[str, np.ndarray]:
-    """solve() at one block of points (T, st, Lk: the tables, states and their Lk(tau))."""
+                  LkF: tuple[np.ndarray, np.ndarray], lam: float, turns: np.ndarray,
+                  with_division: bool, states: bool) -> dict[str, np.ndarray]:
+    """solve() at one block of sorted points (T, st, LkF: the tables, states, their Lk(tau)
+    and F_tau at the nodes, from _prepared)."""
+    Lk, Fnode = LkF
     kT, F = p.kT, p.force
     tau = T["tau"]
-    n, Lp, lnW, lfree, cell_lo, cell_hi = st
+    n_all, Lp_all, lnW, lfree, cell_lo, cell_hi = st
     dtau = tau[1] - tau[0]
     da, db, dc = (np.gradient(T[k], dtau) for k in ("a", "b", "c"))
     target = np.abs(turns)
-    R, M = Lk.shape
-    # one searchsorted for all rows: row r is shifted by r * K (K above every value), so
-    # the flattened table is increasing and row r's positions are offset by r * M
-    K = float(max(Lk.max(), target.max())) + 1.0
-    off = np.arange(R)[:, None] * K
-    j = (np.searchsorted((Lk + off).ravel(), (target[None, :] + off).ravel(), side="right")
-         .reshape(R, target.size) - np.arange(R)[:, None] * M - 1)
-    inside = (j >= 0) & (j < M - 1)
-    jj = np.clip(j, 0, M - 2)
-    rows = np.arange(R)[:, None]
-    Lk0 = Lk[rows, jj]
-    Lk1 = Lk[rows, jj + 1]
-    slope = (Lk1 - Lk0) / dtau
-    slope = np.where(slope > 0, slope, np.inf)
-    u = np.where(inside, (target[None, :] - Lk0) / slope, 0.0)   # tau - tau_j
-    ts = tau[jj] + u
-    frac = u / dtau
-    flat = rows * M + jj  # index of node jj of each row in a flattened (R, M) table
+    if np.any(np.diff(target) < 0):
+        raise ValueError("_solve_points needs sorted turns")
+    M = Lk.shape[1]
+    U = target.size
+
+    def weights(lo: int, hi: int) -> tuple[np.ndarray, ...]:
+        """Eq. (D2) at the states lo:hi: each state's tau* at every point (node jj, frac,
+        ts), whether it has a solution there (inside), d ln(dLk/dtau)/dLk and ln weight."""
+        Lkg = Lk[lo:hi]
+        r = hi - lo
+        n, Lp = n_all[lo:hi, None], Lp_all[lo:hi, None]
+        # the node below each target: #{m: Lk[r, m] <= target[t]} - 1 (rows nondecreasing),
+        # from one searchsorted of the nodes among the sorted targets and a per-row
+        # histogram (3-4x faster than searching every target in every row)
+        c = np.searchsorted(target, Lkg, side="left")  # targets strictly below each node
+        hist = np.bincount((c + (U + 1) * np.arange(r)[:, None]).ravel(),
+                           minlength=r * (U + 1)).reshape(r, U + 1)
+        j = np.cumsum(hist[:, :U], axis=1) - 1
+        inside = (j >= 0) & (j < M - 1)
+        jj = np.clip(j, 0, M - 2)
+        j1 = jj + 1
+        flat = np.arange(r)[:, None] * M + jj  # node jj of each row in the flattened rows
+        Lkf = Lkg.ravel()
+        Lk0 = Lkf[flat]
+        Lk1 = Lkf[flat + 1]
+        dLk = Lk1 - Lk0
+        rising = dLk > 0
+        u = np.where(inside & rising, (target[None, :] - Lk0) * dtau
+                     / np.where(rising, dLk, 1.0), 0.0)   # tau - tau_j
+        ts = tau[jj] + u
+        frac = u / dtau
+        Ft0 = Fnode[lo:hi].ravel()[flat]   # F_tau at node jj (_prepared)
+        # F_tau between the nodes with dLk linear in tau, then eq. (D2)
+        Fs = Ft0 - TWO_PI * (Lk0 * u + 0.5 * dLk / dtau * u * u)
+        d1a = da[jj] + Lp * db[jj] + n * dc[jj]
+        d1b = da[j1] + Lp * db[j1] + n * dc[j1]
+        # dLk/dtau between the nodes: linear in tau, quadratic in the first cell (it is
+        # even in tau, so its slope vanishes at tau = 0 and the free energy is smooth at
+        # dLk = 0)
+        first = jj == 0
+        shape = np.where(first, frac * frac, frac)
+        dshape = np.where(first, 2.0 * frac, 1.0)
+        d1 = d1a + shape * (d1b - d1a)
+        # the Legendre transform (D2) needs dLk/dtau > 0 across the cell: where the guard
+        # in solve() flattened Lk (a state whose loops' writhe falls with the torque faster
+        # than its twist grows: many curls at low force) the state is unstable at fixed dLk
+        # and is left out. Floored at 1e-12 instead, (kT/2) ln(dLk/dtau) gave such a state a
+        # spurious weight (0.3 pN, 3 turns: one n = 2 state at P = 0.88 and a 200-nm dip in
+        # the hat curve).
+        inside = inside & rising & (d1a > 0) & (d1b > 0)
+        # d ln(d1) / dLk of that interpolant: the state torque is then exactly
+        # (1/2 pi) dG/dLk of eq. (D2) as evaluated here
+        pos = d1 > 1e-12
+        dlnd1 = np.where(pos, dshape * (d1b - d1a) / np.where(pos, d1, 1.0), 0.0) \
+            / np.where(rising, dLk, np.inf)
+        d1 = np.where(inside, np.maximum(d1, 1e-12), 1.0)
+        G = Fs + TWO_PI * ts * target[None, :] + 0.5 * kT * np.log(d1)
+        lw = np.where(inside, lnW[lo:hi, None] - G / kT, -np.inf)
+        return jj, frac, inside, ts, dlnd1, lw
+
+    # the states are ordered by n; blocks of n beyond the weight's peak fall off
+    # geometrically (each further domain pays its end loop), so the blocks are taken in
+    # order of n and the rest skipped once two successive blocks are below PRUNE at every
+    # point (an upper bound: the normaliser only grows as blocks are added): those states
+    # would be pruned below anyway
+    starts = np.flatnonzero(np.diff(n_all, prepend=-1.0) != 0)
+    ends = np.append(starts[1:], n_all.size)
+    groups: list[tuple[np.ndarray, ...]] = []
+    block_top: list[np.ndarray] = []  # each block's largest ln weight at every point
+    top = np.full(U, -np.inf)
+    ln_prune = math.log(PRUNE)
+    i = 0
+    take = max(int(np.searchsorted(n_all[starts], PRUNE_FIRST_N, side="right")), 2)
+    while i < starts.size:
+        k_end = min(i + take, starts.size)
+        g = weights(int(starts[i]), int(ends[k_end - 1]))
+        groups.append(g)
+        block_top += [g[-1][starts[k] - starts[i]:ends[k] - starts[i]].max(axis=0)
+                      for k in range(i, k_end)]
+        top = np.maximum(top, block_top[-1] if k_end - i == 1 else g[-1].max(axis=0))
+        i = k_end
+        if i >= starts.size:
+            break
+        ref = np.where(np.isfinite(top), top, 0.0)
+        b1, b2 = (float(np.max(block_top[k] - ref)) for k in (i - 1, i - 2))
+        if b1 < ln_prune and b2 < ln_prune and b1 < b2:
+            break
+        # the blocks the geometric fall-off needs to get below PRUNE, and one to check
+        take = max(math.ceil((ln_prune - b1) / (b1 - b2)), 0) + 2 if b1 < b2 else 1
+    jj, frac, inside, ts, dlnd1, lw = (np.concatenate(v) for v in zip(*groups))
+    rows_used = lw.shape[0]
+    n, Lp = n_all[:rows_used], Lp_all[:rows_used]
+    lfree, cell_lo, cell_hi = lfree[:rows_used], cell_lo[:rows_used], cell_hi[:rows_used]
 
     def lin(xa: np.ndarray, xb: np.ndarray | None = None, xc: np.ndarray | None = None,
             nodes: bool = False, pair: bool = False):  # type: ignore[no-untyped-def]
@@ -674,46 +794,14 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         if xb is None or xc is None:
             t0 = xa[jj]
             return t0 if nodes else t0 + frac * (xa[jj + 1] - t0)
-        tab = (xa[None, :] + Lp[:, None] * xb[None, :] + n[:, None] * xc[None, :]).ravel()
-        t0 = tab[flat]
+        LL_, nn_ = Lp[:, None], n[:, None]
+        t0 = xa[jj] + LL_ * xb[jj] + nn_ * xc[jj]
         if nodes:
             return t0
-        t1 = tab[flat + 1]
+        j1 = jj + 1
+        t1 = xa[j1] + LL_ * xb[j1] + nn_ * xc[j1]
         return (t0, t1) if pair else t0 + frac * (t1 - t0)
 
-    # F_tau at the nodes by integrating -2 pi Lk(tau) with the trapezoid rule from tau = 0
-    # (dF_tau/dtau = -2 pi Lk, eq. D1), i.e. the integral of the same piecewise-linear Lk
-    # used between the nodes: F_tau(Lk) is then continuous across the nodes, so
-    # G(dLk) is C1 and dG/dLk = 2 pi tau* holds exactly (with the analytic node values it
-    # jumped by O(dtau^3 Lk'') at each node)
-    F0 = T["A"][0] + Lp * T["B"][0] + n * T["C"][0]
-    Fnode = np.empty_like(Lk)
-    Fnode[:, 0] = F0
-    np.cumsum(-TWO_PI * 0.5 * dtau * (Lk[:, 1:] + Lk[:, :-1]), axis=1, out=Fnode[:, 1:])
-    Fnode[:, 1:] += F0[:, None]
-    Ft0 = Fnode.ravel()[flat]
-    # F_tau between the nodes with dLk linear in tau, then eq. (D2)
-    Fs = Ft0 - TWO_PI * (Lk0 * u + 0.5 * (Lk1 - Lk0) / dtau * u * u)
-    d1a, d1b = lin(da, db, dc, pair=True)
-    # dLk/dtau between the nodes: linear in tau, quadratic in the first cell (it is even in
-    # tau, so its slope vanishes at tau = 0 and the free energy is smooth at dLk = 0)
-    first = jj == 0
-    shape = np.where(first, frac * frac, frac)
-    dshape = np.where(first, 2.0 * frac, 1.0)
-    d1 = d1a + shape * (d1b - d1a)
-    # the Legendre transform (D2) needs dLk/dtau > 0 across the cell: where the guard above
-    # flattened Lk (a state whose loops' writhe falls with the torque faster than its twist
-    # grows: many curls at low force) the state is unstable at fixed dLk and is left out.
-    # Floored at 1e-12 instead, (kT/2) ln(dLk/dtau) gave such a state a spurious weight
-    # (0.3 pN, 3 turns: one n = 2 state at P = 0.88 and a 200-nm dip in the hat curve).
-    inside = inside & (Lk1 > Lk0) & (d1a > 0) & (d1b > 0)
-    # d ln(d1) / dLk of that interpolant: the state torque below is then exactly
-    # (1/2 pi) dG/dLk of eq. (D2) as evaluated here
-    dlnd1 = np.where(d1 > 1e-12, dshape * (d1b - d1a) / np.where(d1 > 1e-12, d1, 1.0), 0.0) \
-        / np.where(Lk1 > Lk0, Lk1 - Lk0, np.inf)
-    d1 = np.where(inside, np.maximum(d1, 1e-12), 1.0)
-    G = Fs + TWO_PI * ts * target[None, :] + 0.5 * kT * np.log(d1)
-    lw = np.where(inside, lnW[:, None] - G / kT, -np.inf)
     top = np.max(lw, axis=0)
     ok = np.isfinite(top)
     top_safe = np.where(ok, top, 0.0)
@@ -722,10 +810,9 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     P = w / np.where(Z > 0, Z, 1.0)[None, :]
     # drop the states with negligible weight at every point (P < PRUNE; lost mass < R PRUNE)
     keep = P.max(axis=1) > PRUNE
-    P, frac, jj, inside, ts, d1 = P[keep], frac[keep], jj[keep], inside[keep], ts[keep], d1[keep]
+    P, frac, jj, inside, ts = P[keep], frac[keep], jj[keep], inside[keep], ts[keep]
     dlnd1 = dlnd1[keep]
     n, Lp, lfree, cell_lo, cell_hi = n[keep], Lp[keep], lfree[keep], cell_lo[keep], cell_hi[keep]
-    flat = np.arange(n.size)[:, None] * M + jj
     nn, LL = n[:, None], Lp[:, None]
     # state torque (1/2pi) dG/dLk: tau* + (kT/4 pi) d ln(dLk/dtau)/dLk, i.e.
     # tau* + (kT/4 pi) Lk''/Lk'^2 with the derivatives of the tables' interpolants
