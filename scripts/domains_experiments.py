@@ -5,6 +5,7 @@
     PYTHONPATH=src python scripts/domains_experiments.py discrete [B_NM]
     PYTHONPATH=src python scripts/domains_experiments.py floor NM
     PYTHONPATH=src python scripts/domains_experiments.py family FORCE TORQUE
+    PYTHONPATH=src python scripts/domains_experiments.py wall 100 lnlp 2   (several at once)
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
 the two constants on the F = 2 pN, L = 750 nm reference sweep exactly as
@@ -77,16 +78,19 @@ def use_wall(degrees: float) -> None:
     z = -(dx - 0.5 * m[None, :] * dm) / np.exp(x)[:, None]
     zm = np.gradient(z, m, axis=1, edge_order=2)
     zm[:, 0] = 0.0
+    # the stretched state's range (max_torque) stays that of the shipped table
     table = {"x": x, "m": m, "delta": d, "delta_m": dm, "zeta": z, "zeta_m": zm,
-             "wall": np.array(W.WALL), "n_theta": np.array(W.N_THETA)}
+             "m_valid": np.interp(x, W._table()["x"], W._table()["m_valid"]),
+             "wall": np.array(W.WALL),
+             "n_theta": np.array(W.N_THETA)}
     W._table = lambda: table  # type: ignore[assignment]
 
 
 def use_lnlp(alpha: float, l0: float) -> None:
     orig = D._states
 
-    def states(p, lam):  # type: ignore[no-untyped-def]
-        n, Lp, lnW, lfree, lo, hi = orig(p, lam)
+    def states(p, lam, *args):  # type: ignore[no-untyped-def]
+        n, Lp, lnW, lfree, lo, hi = orig(p, lam, *args)
         share = np.where(n > 0, Lp / np.maximum(n, 1.0), 0.0)
         return n, Lp, lnW - alpha * n * np.log1p(share / l0), lfree, lo, hi
 
@@ -163,18 +167,31 @@ def main(argv: list[str]) -> int:
                   f"deficit {r['deficit_nm']:.1f} nm ({r['nm_per_turn']:.1f} nm/turn), "
                   f"largest tangent angle {r['theta_max_deg']:.0f} deg")
         return 0
-    if not argv or argv[0] not in ("wall", "lnlp", "discrete", "floor") or \
-            (argv[0] != "discrete" and len(argv) < 2):
+    # one experiment or several in a row (e.g. ``wall 100 lnlp 2 10``): each takes its
+    # numbers up to the next experiment's name
+    known = ("wall", "lnlp", "discrete", "floor")
+    if not argv or argv[0] not in known:
         print(__doc__)
         return 2
-    if argv[0] == "wall":
-        use_wall(float(argv[1]))
-    elif argv[0] == "floor":
-        D.DETECT_MIN_SUPERHELIX_NM = float(argv[1])
-    elif argv[0] == "lnlp":
-        use_lnlp(float(argv[1]), float(argv[2]) if len(argv) > 2 else 10.0)
-    else:
-        use_discrete(float(argv[1]) if len(argv) > 1 else 3.0)
+    i = 0
+    while i < len(argv):
+        name, j = argv[i], i + 1
+        while j < len(argv) and argv[j] not in known:
+            j += 1
+        args = [float(a) for a in argv[i + 1:j]]
+        if name != "discrete" and not args:
+            print(__doc__)
+            return 2
+        if name == "wall":
+            use_wall(args[0])
+        elif name == "floor":
+            D.DETECT_MIN_SUPERHELIX_NM = args[0]
+        elif name == "lnlp":
+            use_lnlp(args[0], args[1] if len(args) > 1 else 10.0)
+        else:
+            use_discrete(args[0] if args else 3.0)
+        i = j
+    D._prepared.cache_clear()  # the tables of any earlier solve are stale now
     r = C.calibrate(C.read_table(DATA))
     print(f"{' '.join(argv)}: confinement {r['confinement']:.4f}, loop_free_energy "
           f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")

@@ -303,13 +303,16 @@ def test_a_curl_is_not_buckled_at_low_force():
         get_model("domains", detector="contacts")
 
 
-@pytest.mark.parametrize("F, L", [(0.5, 750.0), (2.0, 750.0), (4.0, 1500.0)])
-def test_skipping_improbable_domain_numbers_changes_nothing(monkeypatch, F, L):
+@pytest.mark.parametrize("F, L, top", [(0.5, 750.0, 25.0), (2.0, 750.0, 25.0),
+                                       (4.0, 1500.0, 25.0), (0.5, 750.0, 3.0)])
+def test_skipping_improbable_domain_numbers_changes_nothing(monkeypatch, F, L, top):
     """solve() takes n <= PRUNE_FIRST_N first and stops adding n once two blocks are below
-    PRUNE everywhere: against every n up to MAX_DOMAINS, the curve agrees to 1e-9."""
+    PRUNE everywhere: against every n up to MAX_DOMAINS, the curve agrees to 1e-9. With few
+    turns (0-3 at 0.5 pN) whole blocks have no solution at any point (their loops alone
+    hold more linking number): the rule must step over them (it raised before)."""
     m = get_model("domains")
     p = m.domain_params(F, {"length": L})
-    t = np.linspace(0.0, 25.0, 51)
+    t = np.linspace(0.0, top, 51)
     fast = D.solve(p, t, states=False)
     monkeypatch.setattr(D, "PRUNE_FIRST_N", D.MAX_DOMAINS)
     full = D.solve(p, t, states=False)

@@ -781,7 +781,8 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         if b1 < ln_prune and b2 < ln_prune and b1 < b2:
             break
         # the blocks the geometric fall-off needs to get below PRUNE, and one to check
-        take = max(math.ceil((ln_prune - b1) / (b1 - b2)), 0) + 2 if b1 < b2 else 1
+        take = (max(math.ceil((ln_prune - b1) / (b1 - b2)), 0) + 2
+                if math.isfinite(b1) and math.isfinite(b2) and b1 < b2 else 1)
     jj, frac, inside, ts, dlnd1, lw = (np.concatenate(v) for v in zip(*groups))
     rows_used = lw.shape[0]
     n, Lp = n_all[:rows_used], Lp_all[:rows_used]
