@@ -52,7 +52,7 @@ def analyse(data: Path) -> list[dict]:
         F, L = float(rows[0]["force_pN"]), float(rows[0]["length_nm"])
         tb = float(summ["buckling_turns"])
 
-        def g(k: str) -> np.ndarray:
+        def g(k: str, rows: list[dict] = rows) -> np.ndarray:
             return np.array([float(r[k]) for r in rows])
 
         t = g("turns")

@@ -16,6 +16,7 @@ import os
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 RUNS = sys.argv[1] if len(sys.argv) > 1 else "/work/runs"
 env = {**os.environ, "PYTHONPATH": "src"}
@@ -50,7 +51,7 @@ def replace_block(s, start_pat, end_pat, new, occurrence=0):
 
 
 p = "docs/models.md"
-s = open(p).read()
+s = Path(p).read_text()
 s = replace_block(
     s,
     "| condition | quantity | simulation | domains |",
@@ -80,9 +81,9 @@ s = replace_block(
     grid_main,
     1,
 )
-open(p, "w").write(s)
+Path(p).write_text(s)
 p = "docs/accuracy.md"
-s = open(p).read()
+s = Path(p).read_text()
 s = replace_block(
     s,
     "| condition | quantity | simulation | domains |",
@@ -90,7 +91,7 @@ s = replace_block(
     fine_main,
     0,
 )
-open(p, "w").write(s)
+Path(p).write_text(s)
 print(fine_main[-900:])
 print(sens)
 print(grid_main[-1200:])
@@ -120,7 +121,7 @@ def table_from(lines, header):
 tab1 = table_from(lines, "| condition | ext0")
 tab2 = table_from(lines, "| condition | points")
 p = "docs/simulation.md"
-s = open(p).read()
+s = Path(p).read_text()
 a = s.index("| condition | ext0 (nm) | buckling (turns) |")
 b = s.index("\n\n", a)
 s = s[:a] + "\n".join(tab1) + s[b:]
@@ -132,7 +133,7 @@ s = s[:a] + "\n".join("* " + c for c in cond) + s[b:]
 a = s.index("| condition | points | n |")
 b = s.index("\n\n", a)
 s = s[:a] + "\n".join(tab2) + s[b:]
-open(p, "w").write(s)
+Path(p).write_text(s)
 print("\n".join(tab1))
 
 
@@ -146,8 +147,8 @@ names = {"buckling_turns": "buckling (turns)", "jump_nm": "jump (nm)",
          "post_buckling_slope_nm_per_turn": "slope (nm/turn)",
          "plateau_torque_pNnm": "plateau torque (pN nm)"}
 models = ["domains", "marko2007", "purohit2008 free energy", "purohit2008 constant torque"]
-rows = ["| F (pN), L (nm) | quantity | Monte Carlo | domains | marko2007 | "
-        "purohit2008 free energy | purohit2008 constant torque |",
+rows = [("| F (pN), L (nm) | quantity | Monte Carlo | domains | marko2007 | "
+         "purohit2008 free energy | purohit2008 constant torque |"),
         "|---|---|---|---|---|---|---|"]
 
 
