@@ -30,7 +30,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from plectoneme.simulation import ChainModel, simulate  # noqa: E402
+from plectoneme.simulation import ChainModel, simulate
 
 
 def moves_per_second(method: str, moves: int, initial=None, turns: float = 10.0) -> float:

@@ -34,10 +34,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from plectoneme.simulation import ChainModel, simulate  # noqa: E402
-from plectoneme.simulation.sampler import MoveSettings  # noqa: E402
+from plectoneme.simulation import ChainModel, simulate
+from plectoneme.simulation.sampler import MoveSettings
 
-MODEL = dict(force=2.0, length=748.0, segment_length=3.4, diameter=4.0)
+MODEL = {"force": 2.0, "length": 748.0, "segment_length": 3.4, "diameter": 4.0}
 
 
 def time_to_target(turns: float, target: float, chains: int, equilibrate: int, slice_moves: int,

@@ -144,9 +144,9 @@ def main(argv: list[str]) -> int:
                      + " | ".join(cells) + f" | {md:.2f} |")
         tb = _f(s.get("buckling_turns", ""))
         for label, sel in (("unbuckled (turns <= buckling - 1)",
-                            lambda r: _f(r["turns"]) <= tb - 1),
+                            lambda r, tb=tb: _f(r["turns"]) <= tb - 1),
                            ("buckled (turns >= buckling + 1)",
-                            lambda r: _f(r["turns"]) >= tb + 1)):
+                            lambda r, tb=tb: _f(r["turns"]) >= tb + 1)):
             cz, pz, n = chi2_smooth(points, "extension_nm", "extension_sem_nm",
                                     "extension_sem_within_nm", sel)
             ct, pt_, _ = chi2_smooth(points, "torque_pNnm", "torque_sem_pNnm",
