@@ -13,6 +13,8 @@ average is recorded.
   cached), median of 20;
 * warm_new: the same with length and moduli changed each repetition (no table reused),
   median of 10;
+* warm_segment3, warm_new_segment3: the same two with the stretched part of the simulated
+  chain (segment_length 3 nm, as against the simulation);
 * fresh: ``python -c "import numpy; from plectoneme.models import get_model; curve(...)"``
   in a new process: wall time of the whole process (interpreter start included, median of
   5) and the time inside it from before the imports to the result;
@@ -58,6 +60,12 @@ def main(runs: str | None = None) -> dict:
     res["hat_curve_121_warm_new_ms"], res["hat_curve_121_warm_new_cpu_ms"] = _timed(
         lambda k: m.curve(2.0, turns, {"length": 751.0 + k, "bend_modulus": 205.5 + 0.5 * k,
                                        "twist_modulus": 430.0 - k}), 10)
+    # the model of the simulated chain (segment 3 nm: the discrete chain's table)
+    m.curve(2.0, turns, {"segment_length": 3.0})
+    res["hat_curve_121_warm_segment3_ms"], res["hat_curve_121_warm_segment3_cpu_ms"] = _timed(
+        lambda k: m.curve(2.0, turns, {"segment_length": 3.0}), 20)
+    res["hat_curve_121_warm_new_segment3_ms"], _ = _timed(
+        lambda k: m.curve(2.0, turns, {"length": 751.0 + k, "segment_length": 3.0}), 10)
     code = ("import time; t=time.perf_counter(); c=time.process_time(); import numpy as np; "
             "t1=time.perf_counter(); from plectoneme.models import get_model; "
             "t2=time.perf_counter(); "

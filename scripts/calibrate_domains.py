@@ -31,6 +31,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from plectoneme.models import get_model
+from plectoneme.validation import SIMULATION_SEGMENT_NM
 
 FLOORS = {"extension": 1.0, "torque": 0.1, "p_buckled": 0.02}
 
@@ -66,11 +67,12 @@ def read_table(path: str | Path) -> dict[str, np.ndarray]:
 
 
 def calibrate(table: dict[str, np.ndarray], error_scale: float = 1.0,
-              use_p_buckled: bool = True) -> dict:
+              use_p_buckled: bool = True,
+              segment_length: float = SIMULATION_SEGMENT_NM) -> dict:
     """The least-squares calibration described in the module docstring."""
     F = float(table["force_pN"][0])
     t = table["turns"]
-    params: dict[str, float] = {}
+    params: dict[str, float] = {"segment_length": segment_length}
     if "length_nm" in table and np.isfinite(table["length_nm"][0]):
         params["length"] = float(table["length_nm"][0])
     z = table["extension_nm"]
@@ -104,6 +106,7 @@ def calibrate(table: dict[str, np.ndarray], error_scale: float = 1.0,
     c = curve(sol.x)
     return {
         "force_pN": F, "length_nm": params.get("length", 750.0), "points": int(t.size),
+        "segment_length_nm": segment_length,
         "error_scale": error_scale, "used_p_buckled": bool(have_p),
         "confinement": float(sol.x[0]), "confinement_err": float(err[0]),
         "loop_free_energy_kT": float(sol.x[1]), "loop_free_energy_kT_err": float(err[1]),
@@ -123,10 +126,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--error-scale", type=float, default=1.0)
     ap.add_argument("--no-p-buckled", action="store_true", help="fit extension and torque only")
     ap.add_argument("--json", help="write the result here")
+    ap.add_argument("--segment-length", type=float, default=SIMULATION_SEGMENT_NM,
+                    help="the model's stretched part as the simulated discrete chain of "
+                         f"this segment (nm; default {SIMULATION_SEGMENT_NM:g}, the "
+                         "simulation's); 0: the continuum")
     args = ap.parse_args(argv)
     table = read_table(args.csv)
-    r = calibrate(table, args.error_scale, not args.no_p_buckled)
+    r = calibrate(table, args.error_scale, not args.no_p_buckled, args.segment_length)
     print(f"data: {args.csv} (F = {r['force_pN']:g} pN, L = {r['length_nm']:g} nm, "
+          f"model segment {r['segment_length_nm']:g} nm, "
           f"{r['points']} points, error scale {r['error_scale']:g}, "
           f"P(buckled) {'used' if r['used_p_buckled'] else 'not used'})")
     print(f"confinement      = {r['confinement']:.4f} +- {r['confinement_err']:.4f}")

@@ -9,7 +9,9 @@
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
 the two constants on the F = 2 pN, L = 750 nm reference sweep exactly as
-scripts/calibrate_domains.py does, and prints the six summary quantities at 1-4 pN
+scripts/calibrate_domains.py does (since the fourth session of 2026-12-16: with the
+simulated chain's stretched part, segment_length 3 nm, in the calibration and in the
+curves below), and prints the six summary quantities at 1-4 pN
 (750 nm), at 0.5 pN (750 nm), 2 pN (375 nm) and 1, 2 pN (1500 nm) on a 0.05-turn grid:
 
 * ``wall``: the stretched part's wall of eq. (W1) at DEGREES instead of 90 (the table is
@@ -18,7 +20,8 @@ scripts/calibrate_domains.py does, and prints the six summary quantities at 1-4 
   n domains of a state taken as equal shares): a size-dependent cost that keeps short
   domains short.  Not a term of the model: it tests whether such a cost is what the jump
   misses;
-* ``discrete``: the stretched part's twist term from the simulator's own discrete chain
+* ``discrete`` (superseded: the model's ``segment_length`` does this from a shipped table,
+  and the calibration now uses it): the stretched part's twist term from the simulator's own discrete chain
   (segment B_NM, default 3 nm: ``simulation.reference.discrete_twisted_wlc``, Kb = 205,
   300 K) instead of the continuum's W1, tabulated at each force on 50 torques (~1 min):
   the model for the simulated molecule rather than for DNA;
@@ -118,7 +121,7 @@ def use_discrete(b: float) -> None:
         g = np.array([-(kT / b) * (ln_lambda(F, t) - l0) for t in taus])
         return CubicSpline(taus, g, bc_type=((1, 0.0), "not-a-knot"))
 
-    def twist_part(force, tau, Kb, kT_):  # type: ignore[no-untyped-def]
+    def twist_part(force, tau, Kb, kT_, *_):  # type: ignore[no-untyped-def]
         tau = np.asarray(tau, dtype=float)
         h = 0.02 * force
         f0 = spline(round(force, 9))(np.abs(tau))
@@ -202,7 +205,8 @@ def main(argv: list[str]) -> int:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             s = model.curve(F, np.arange(0.0, 22.0 * L / 750.0, 0.05),
-                            dict(prm, length=L)).transition()
+                            dict(prm, length=L, segment_length=C.SIMULATION_SEGMENT_NM)
+                            ).transition()
         print(f"  F = {F:g} pN, L = {L:g} nm: " + ", ".join(f"{q} {s[q]:.2f}" for q in QUANT))
     return 0
 

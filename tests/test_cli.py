@@ -586,7 +586,7 @@ def test_readme_first_command_installs_numba_and_ci_runs_the_linters():
     ci = [ln for ln in (ROOT / ".ci/run").read_text().splitlines()
           if ln and not ln.startswith(("#", "set ", "cd "))]
     assert ci[0] == blocks[1]
-    assert ci[1:3] == ["ruff check src tests", "mypy"]
+    assert ci[1:3] == ["ruff check .", "mypy"]
     assert ci[3].endswith("mkdocs build --strict")
     assert "marko2007" in readme.split("### Which model")[1][:400]
 

@@ -332,7 +332,8 @@ def test_points_in_any_order_and_repeated(model):
     for i, ti in enumerate(t):
         one = D.solve(p, np.array([abs(ti)]), states=False)
         for k in ("extension_nm", "torque_pNnm", "p_buckled", "extension_std_nm"):
-            assert r[k][i] == pytest.approx(one[k][0], rel=1e-12, abs=1e-12), (k, ti)
+            # (the pruned states differ: the standard deviation, a difference of sums, to 1e-9)
+            assert r[k][i] == pytest.approx(one[k][0], rel=1e-9, abs=1e-12), (k, ti)
     assert r["_P"].shape == (r["_n"].size, t.size)
     assert np.allclose(r["_P"].sum(axis=0), 1.0)
     assert np.array_equal(r["_P"][:, 0], r["_P"][:, 4])

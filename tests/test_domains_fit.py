@@ -6,7 +6,8 @@ copied it there, else the copy in tests/data.  The errors are the scatter of the
 independent chains, floored at 1 nm and 0.1 pN nm (as in scripts/calibrate_domains.py).
 The model's two effective constants were calibrated on this curve with Kb and Kt at the
 simulation's values, so the test checks that the calibrated model does not prefer other
-moduli (within 5%), not an independent prediction.
+moduli (within 5%), not an independent prediction.  The model is that of the simulated
+molecule (segment_length = the simulation's 3 nm, as in the calibration).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import pytest
 
 from plectoneme.data import HatData
 from plectoneme.fitting import fit_hat_curves
+from plectoneme.validation import SIMULATION_SEGMENT_NM
 
 ROOT = Path(__file__).resolve().parents[1]
 CANDIDATES = (ROOT / "docs" / "data" / "F2_L750_points.csv",
@@ -43,7 +45,9 @@ def _load() -> HatData:
 
 def test_fit_recovers_the_simulation_moduli():
     data = _load()
+    # the model of the simulated molecule: its stretched part is the b = 3 nm chain
     fit = fit_hat_curves(data, "domains", free=("bend_modulus", "twist_modulus"),
+                         fixed={"segment_length": SIMULATION_SEGMENT_NM},
                          initial={"bend_modulus": 225.0, "twist_modulus": 390.0},
                          use_torque=True)
     assert fit.success

@@ -100,7 +100,9 @@ def test_figure_validation_numbers(tmp_path, monkeypatch):
     assert sim[0]["buckling_turns"] == pytest.approx(s["buckling_turns"])
     dom = [x for x in r.rows if x["figure"] == "summary" and x["source"] == "domains"
            and x["force_pN"] == 2.0]
-    ref = get_model("domains").curve(2.0, V.model_turns(VP._turns_max(2.0, 750.0))).transition()
+    # against the simulation the domains model is the simulated chain's (segment 3 nm)
+    ref = get_model("domains").curve(2.0, V.model_turns(VP._turns_max(2.0, 750.0)),
+                                     {"segment_length": V.SIMULATION_SEGMENT_NM}).transition()
     assert dom[0]["jump_nm"] == pytest.approx(ref["jump_nm"])
     hat = [x for x in r.rows if x["figure"] == "hat" and x["source"] == "simulation"]
     assert len(hat) == TURNS.size
@@ -117,3 +119,23 @@ def test_docs_data_layout(tmp_path):
     assert len(conds) == 1 and conds[0].force == 2.0
     assert conds[0].summary["jump_nm"] == pytest.approx(s["jump_nm"])
     assert V.read_condition(tmp_path / "data" / "F2_L750_summary.csv").points["turns"].size == 15
+
+
+def test_simulation_segment_is_the_simulators_default():
+    # the domains model is compared with the reference sweeps as the simulated chain: its
+    # segment must be the one `plectoneme simulate` uses by default (docs/data/run_reference.sh
+    # passes no --segment-length), and the calibration script uses the same
+    import importlib.util
+    from pathlib import Path
+
+    from plectoneme.cli.simulate import SEGMENT
+
+    ROOT = Path(__file__).resolve().parents[1]
+
+    assert V.SIMULATION_SEGMENT_NM == SEGMENT.default
+    assert "--segment-length" not in (ROOT / "docs" / "data" / "run_reference.sh").read_text()
+    spec = importlib.util.spec_from_file_location("cal", ROOT / "scripts" / "calibrate_domains.py")
+    assert spec is not None and spec.loader is not None
+    cal = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cal)
+    assert cal.calibrate.__defaults__[-1] == V.SIMULATION_SEGMENT_NM

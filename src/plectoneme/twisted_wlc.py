@@ -56,6 +56,8 @@ N_THETA = 400
 A_MIN, A_MAX, N_X = 0.25, 5000.0, 100
 M_MAX, N_M = 0.98, 99
 SHIPPED_TABLE = Path(__file__).with_name("stretched_wlc_table.npz")
+#: the simulated (discrete) chain's table on slices of b / A (``simulation.discrete_table``)
+DISCRETE_TABLE = Path(__file__).with_name("discrete_wlc_table.npz")
 
 
 def _operator(a: float, u: float, wall: float, n: int
@@ -203,26 +205,67 @@ def max_torque(force: float, Kb: float, kT: float) -> float:
     return mv * 2.0 * math.sqrt(Kb * force)
 
 
-def twist_part(force: float, tau: np.ndarray, Kb: float, kT: float
-               ) -> dict[str, np.ndarray]:
+@functools.lru_cache(maxsize=1)
+def _discrete_table() -> dict[str, np.ndarray]:
+    if not DISCRETE_TABLE.exists():
+        raise RuntimeError(f"{DISCRETE_TABLE} is missing; build it with "
+                           "python -m plectoneme.simulation.discrete_table --write-table")
+    with open(DISCRETE_TABLE, "rb") as fh, np.load(fh, allow_pickle=False) as f:
+        return {k: np.array(f[k]) for k in f.files}
+
+
+def discrete_range(Kb: float, kT: float) -> tuple[float, float]:
+    """The segment lengths (nm) the discrete chain's table covers at bend modulus Kb."""
+    boa = _discrete_table()["b_over_A"]
+    A = Kb / kT
+    return float(boa[0] * A), float(boa[-1] * A)
+
+
+def twist_part(force: float, tau: np.ndarray, Kb: float, kT: float,
+               segment_length: float = 0.0) -> dict[str, np.ndarray]:
     """The twist-induced part of the stretched chain per length at force F and torques tau.
 
     Returns ``f`` (pN: free energy per length, kT^2/Kb Delta), ``w`` (turns/nm: writhe per
     length -(1/2 pi) df/dtau), ``zeta`` (relative extension -df/dF) and ``dzeta_dF`` (1/pN),
     all relative to tau = 0 at the same force.  Numpy only (cubic Lagrange in ln a, cubic
-    Hermite in m with the tabulated slopes).
+    Hermite in m with the tabulated slopes).  ``segment_length`` b > 0: the discrete chain
+    of the simulator (segment b, ``simulation.discrete_table``) instead of the continuum,
+    linear in b/A between the table's slices; 0: the continuum (W1).
     """
     tau = np.asarray(tau, dtype=float)
     a = Kb * force / (kT * kT)
-    if not (A_MIN <= a <= A_MAX):
+    if segment_length > 0.0:
+        t = _discrete_table()
+        boa = segment_length * kT / Kb
+        grid = t["b_over_A"]
+        if not (grid[0] - 1e-9 <= boa <= grid[-1] + 1e-9):
+            lo, hi = discrete_range(Kb, kT)
+            raise ParameterError(
+                f"segment_length must be in [{lo:.3g}, {hi:.3g}] nm at bend modulus {Kb:g} "
+                f"pN nm^2 (the discrete chain's table holds b/A in [{grid[0]:g}, "
+                f"{grid[-1]:g}]), or 0 for the continuum; got {segment_length:g}")
+        k = int(np.clip(np.searchsorted(grid, boa) - 1, 0, grid.size - 2))
+        wt = (boa - grid[k]) / (grid[k + 1] - grid[k])
+        parts = [_twist_from({"x": t["x"], "m": t["m"],
+                              **{f: t[f][q] for f in ("delta", "delta_m", "zeta", "zeta_m")}},
+                             force, tau, Kb, kT, a) for q in (k, k + 1)]
+        return {key: (1.0 - wt) * parts[0][key] + wt * parts[1][key] for key in parts[0]}
+    return _twist_from(_table(), force, tau, Kb, kT, a)
+
+
+def _twist_from(t: dict[str, np.ndarray], force: float, tau: np.ndarray, Kb: float, kT: float,
+                a: float) -> dict[str, np.ndarray]:
+    """twist_part from one table (x = ln a, m nodes; delta, delta_m, zeta, zeta_m)."""
+    a_min, a_max = math.exp(float(t["x"][0])), math.exp(float(t["x"][-1]))
+    if not (a_min * (1 - 1e-12) <= a <= a_max * (1 + 1e-12)):
         raise ParameterError(
-            f"Kb F / kT^2 = {a:.3g} is outside the stretched-chain table [{A_MIN:g}, "
-            f"{A_MAX:g}] (force {force:g} pN, bend modulus {Kb:g} pN nm^2)")
+            f"Kb F / kT^2 = {a:.3g} is outside the stretched-chain table [{a_min:g}, "
+            f"{a_max:g}] (force {force:g} pN, bend modulus {Kb:g} pN nm^2)")
+    m_max = float(t["m"][-1])
     m = np.abs(tau) / (kT * 2.0 * math.sqrt(a))
-    if np.any(m > M_MAX):
+    if np.any(m > m_max):
         raise ParameterError(f"torque {float(np.max(np.abs(tau))):.3g} pN nm exceeds the "
-                             f"stretched-chain table (m = tau / (2 sqrt(Kb F)) <= {M_MAX})")
-    t = _table()
+                             f"stretched-chain table (m = tau / (2 sqrt(Kb F)) <= {m_max:g})")
     x0 = math.log(a)
     d_row, _ = _lagrange_rows(t["delta"], t["x"], x0)
     dm_row, _ = _lagrange_rows(t["delta_m"], t["x"], x0)

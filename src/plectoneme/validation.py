@@ -42,6 +42,11 @@ REL_TOL = 0.05
 N_ERRORS = 2.0
 #: the calibration condition of the domains model's effective constants
 CALIBRATION = (2.0, 750.0)
+#: the domains model against the simulation is the model of the simulated molecule: its
+#: stretched part is the simulator's discrete chain, segment b = 3 nm (the reference sweeps
+#: of docs/data/run_reference.sh use ``plectoneme simulate``'s default --segment-length;
+#: tests/test_validation.py checks the two agree); 0 would be the continuum (DNA)
+SIMULATION_SEGMENT_NM = 3.0
 
 QUANTITY_LABELS = {
     "ext0_nm": "ext0 (nm)",
@@ -166,14 +171,16 @@ def model_curves(force: float, length: float, turns: Sequence[float] | np.ndarra
                  params: Mapping[str, float] | None = None,
                  domains_params: Mapping[str, float] | None = None) -> dict[str, HatCurve]:
     """Each model's hat curve at (force, length); ``params`` go to every model (e.g. the
-    moduli), ``domains_params`` to the domains model only (e.g. detect_min_contour)."""
+    moduli), ``domains_params`` to the domains model only (e.g. detect_min_contour; its
+    segment_length is the simulation's, SIMULATION_SEGMENT_NM, unless given here)."""
     from .models import get_model
 
     out = {}
     t = np.asarray(turns, float)
     for label, name, opts in (MODELS if models is None else models):
         m = get_model(name, **dict(opts))
-        extra = dict(domains_params or {}) if name == "domains" else {}
+        extra = ({"segment_length": SIMULATION_SEGMENT_NM, **dict(domains_params or {})}
+                 if name == "domains" else {})
         out[label] = m.curve(force, t, dict(params or {}, length=length, **extra))
     return out
 

@@ -56,7 +56,7 @@ from ..curves import HatCurve, slope_and_plateau
 from ..errors import ParameterError
 from ..interp import CubicHermite
 from ..params import check_positive
-from ..twisted_wlc import max_torque, twist_part
+from ..twisted_wlc import discrete_range, max_torque, twist_part
 from ..units import KB_PN_NM_PER_K
 from .base import COMMON, Model, ParamSpec, register
 
@@ -78,8 +78,8 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
                         1.74080, 1.71803, 1.69117, 1.65841, 1.61606])
 
 #: calibrated effective constants (docs/models.md, "domains: calibration")
-DEFAULT_CONFINEMENT = 0.535
-DEFAULT_LOOP_FREE_ENERGY_KT = -2.46
+DEFAULT_CONFINEMENT = 0.580
+DEFAULT_LOOP_FREE_ENERGY_KT = -1.54
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
@@ -460,6 +460,7 @@ class DomainParams:
     detect_min_contour: float = 0.0  # nm; a domain shorter than this counts as unbuckled
     stretched: str = "exact"  # twist part of the stretched chain: "exact" (W1) or "moroz-nelson"
     detector: str = "superhelix"  # how a domain is detected (DETECTORS)
+    segment_length: float = 0.0  # nm; > 0: the stretched part is the simulator's discrete chain
 
     @property
     def kT(self) -> float:
@@ -488,7 +489,7 @@ def tables(p: DomainParams) -> dict[str, Any]:
     g = wlc_free_energy(F, Apers, kT)
     if p.stretched == "exact":
         # the twisted chain's ground state (twisted_wlc, eq. W1) beyond Moroz-Nelson
-        tw = twist_part(F, tau, Kb, kT)
+        tw = twist_part(F, tau, Kb, kT, p.segment_length)
         f_s = g + tw["f"]                            # pN
         w_s = tw["w"]                                # turns / nm
         zeta_s = z + tw["zeta"]                      # relative extension
@@ -915,6 +916,11 @@ class Domains(Model):
                   "this and (detector 'superhelix', the default) it has >= 12 nm of "
                   "superhelix; 0: every domain counts; a definition of the observable, not "
                   "a fitted constant"),
+        ParamSpec("segment_length", 0.0, "nm", 0.0, 10.0,
+                  "0: the stretched part is the continuum (DNA); b > 0: the simulator's "
+                  "discrete chain of segment b (its exact transfer matrix; b / (Kb/kT) in "
+                  "[0.04, 0.1], e.g. 3 nm at Kb = 205), as for comparisons with "
+                  "plectoneme simulate"),
     )
 
     def __init__(self, stretched: str = "exact", detector: str = "superhelix"):
@@ -951,11 +957,23 @@ class Domains(Model):
                 f"for the domains model at {force:g} pN (lambda = sqrt(Kb/F) = {lam:.1f} nm: a "
                 f"shorter molecule has no room for a domain's end loop and the walls' excluded "
                 f"zones), got {p['length']:g}")
+        b = p["segment_length"]
+        if b > 0:
+            if self.options["stretched"] != "exact":
+                raise ParameterError("segment_length > 0 (the discrete chain) needs "
+                                     "stretched='exact', got stretched='moroz-nelson'")
+            lo, hi = discrete_range(p["bend_modulus"], kT)
+            if not (lo * (1 - 1e-9) <= b <= hi * (1 + 1e-9)):
+                raise ParameterError(
+                    f"segment_length must be 0 (the continuum) or in [{lo:.3g}, {hi:.3g}] nm "
+                    f"at bend modulus {p['bend_modulus']:g} pN nm^2 and "
+                    f"{p['temperature']:g} K (the discrete chain's table holds b / (Kb/kT) "
+                    f"in [0.04, 0.1]), got {b:g}")
         return DomainParams(check_positive("force", force, "pN"), p["length"], p["bend_modulus"],
                             p["twist_modulus"], p["temperature"], p["diameter"],
                             p["confinement"], p["loop_free_energy"],
                             p["detect_min_contour"], self.options["stretched"],
-                            self.options["detector"])
+                            self.options["detector"], b)
 
     def solve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None,

@@ -1,0 +1,91 @@
+"""The simulated chain's stretched, twisted state as a table for the ``domains`` model.
+
+The simulator's molecule is a discrete chain (segment b, the ``--segment-length`` of
+``plectoneme simulate``), and a discrete chain carries less thermal writhe than the
+continuum of eq. (W1) (docs/simulation.md, "Exact transfer matrices": 22% less at b = 3 nm):
+its short-wavelength modes are cut at b.  ``reference.discrete_twisted_ln_lambda`` gives
+the discrete chain's free energy per length exactly (its transfer matrix, the forward
+hemisphere as in W1); this module tabulates it in the variables of ``twisted_wlc``'s table,
+
+    Delta(x, m; b/A) = -(A/b) [ln Lambda(a, u) - ln Lambda(a, 0)],   x = ln a,  u = 2 m sqrt(a),
+
+a = Kb F / kT^2, u = tau / kT, A = Kb / kT (the chain depends on a, u and A/b only: its joint
+stiffness is matched to A, its force per segment is a b / A and its writhe weight u), so
+that f_tw = (kT^2/Kb) Delta as for W1, with the same fields (slopes in m, the extension
+<cos theta> and its slope) on slices of b/A.  ``plectoneme.twisted_wlc.twist_part(...,
+segment_length=b)`` interpolates it (numpy only, in the physics core); this module, which
+needs the simulator's reference code, only builds it:
+
+    python -m plectoneme.simulation.discrete_table --write-table   (about 10 minutes)
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..twisted_wlc import DISCRETE_TABLE
+from ..units import KB_PN_NM_PER_K
+from .reference import discrete_twisted_ln_lambda
+
+#: slices in b / A (A / b = 25, 20, 16.5, 13.3, 10): Kb = 205 pN nm^2 at 300 K with b = 3 nm
+#: is b/A = 0.0606; the range holds b = 3 nm for Kb from 125 to 310 pN nm^2
+B_OVER_A = (0.04, 0.05, 0.0606, 0.075, 0.1)
+#: nodes: x = ln a on [0, ln 400] (F from 0.08 to 33 pN at Kb = 205), m on [0, 0.9]
+X_MIN, X_MAX, N_X = 0.0, math.log(400.0), 36
+M_MAX, N_M = 0.9, 46
+
+
+def build_table(n_x: int = N_X, n_m: int = N_M, progress: bool = True) -> dict[str, np.ndarray]:
+    """Delta, d Delta/dm, zeta = -(d Delta / da at fixed u) and d zeta/dm on the nodes of
+    every slice (second-order differences on the node grid, as for a table of W1 built from
+    eigenvalues alone), stacked along the first axis."""
+    x = np.linspace(X_MIN, X_MAX, n_x)
+    m = np.linspace(0.0, M_MAX, n_m)
+    kT = KB_PN_NM_PER_K * 300.0
+    b = 3.0
+    fields: dict[str, list[np.ndarray]] = {"delta": [], "delta_m": [], "zeta": [], "zeta_m": []}
+    t0 = time.time()
+    for k, boa in enumerate(B_OVER_A):
+        A = b / boa
+        Kb = A * kT
+        ln_lambda, _ = discrete_twisted_ln_lambda(b, Kb, 300.0)
+        d = np.empty((n_x, n_m))
+        for i, xi in enumerate(x):
+            a = math.exp(xi)
+            F = a * kT * kT / Kb
+            l0 = ln_lambda(F, 0.0)
+            for j, mj in enumerate(m):
+                d[i, j] = -(A / b) * (ln_lambda(F, 2.0 * mj * math.sqrt(a) * kT) - l0)
+        dm = np.asarray(np.gradient(d, m, axis=1, edge_order=2))
+        dm[:, 0] = 0.0                                   # Delta is even in m
+        dx = np.asarray(np.gradient(d, x, axis=0, edge_order=2))
+        z = -(dx - 0.5 * m[None, :] * dm) / np.exp(x)[:, None]   # -(d/da at fixed u)
+        zm = np.asarray(np.gradient(z, m, axis=1, edge_order=2))
+        zm[:, 0] = 0.0
+        for key, v in (("delta", d), ("delta_m", dm), ("zeta", z), ("zeta_m", zm)):
+            fields[key].append(v)
+        if progress:
+            print(f"slice {k + 1}/{len(B_OVER_A)} (b/A = {boa:g}) done, "
+                  f"{time.time() - t0:.0f} s", file=sys.stderr, flush=True)
+    return {"x": x, "m": m, "b_over_A": np.array(B_OVER_A),
+            **{key: np.stack(v) for key, v in fields.items()}}
+
+
+def write_table(path: Path = DISCRETE_TABLE) -> Path:
+    t = build_table()
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez_compressed(tmp, **t)  # type: ignore[arg-type]
+    tmp.replace(path)
+    return path
+
+
+if __name__ == "__main__":  # pragma: no cover - maintenance command
+    if "--write-table" in sys.argv:
+        print(write_table())
+    else:
+        print("usage: python -m plectoneme.simulation.discrete_table --write-table")

@@ -1,0 +1,113 @@
+"""The discrete chain's table (simulation.discrete_table) and its use in the domains model.
+
+The table holds the simulator's discrete chain (segment b) in the variables of the W1 table;
+``twisted_wlc.twist_part(..., segment_length=b)`` interpolates it.  Checked here: the
+shipped file against its builder, the interpolation off the nodes against fresh transfer
+matrix eigenvalues, thermodynamic consistency, the discrete chain's writhe deficit against
+the continuum (docs/simulation.md, "Exact transfer matrices": 22% at b = 3 nm, 2 pN,
+16 pN nm), and the domains model's pre-buckling torque against the reference sweep.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from plectoneme import twisted_wlc as W
+from plectoneme.errors import ParameterError
+from plectoneme.models import get_model
+from plectoneme.simulation.discrete_table import B_OVER_A
+from plectoneme.simulation.reference import discrete_twisted_ln_lambda
+from plectoneme.units import KB_PN_NM_PER_K
+
+KT = KB_PN_NM_PER_K * 300.0
+KB = 205.0
+DATA = Path(__file__).resolve().parents[2] / "docs" / "data"
+
+
+def _direct_f(F: float, tau: float, b: float, Kb: float = KB) -> float:
+    ln_lambda, _ = discrete_twisted_ln_lambda(b, Kb, 300.0)
+    return -(KT / b) * (ln_lambda(F, tau) - ln_lambda(F, 0.0))
+
+
+def test_shipped_table_matches_its_builder():
+    t = W._discrete_table()
+    assert np.allclose(t["b_over_A"], B_OVER_A)
+    k, i, j = 2, 20, 30          # slice b/A = 0.0606, one node
+    boa = float(t["b_over_A"][k])
+    b = 3.0
+    Kb = b / boa * KT
+    a = math.exp(float(t["x"][i]))
+    F = a * KT * KT / Kb
+    tau = 2.0 * float(t["m"][j]) * math.sqrt(a) * KT
+    want = _direct_f(F, tau, b, Kb) * Kb / KT**2
+    assert t["delta"][k, i, j] == pytest.approx(want, rel=1e-10, abs=1e-13)
+
+
+@pytest.mark.parametrize("F, tau, b", [(2.0, 16.0, 3.0), (0.8, 7.3, 3.0), (3.3, 24.0, 3.4)])
+def test_interpolation_against_direct_eigenvalues(F, tau, b):
+    # off the nodes in ln a and m and (b = 3.4 nm) between two slices in b/A
+    t = W.twist_part(F, np.array([tau]), KB, KT, segment_length=b)
+    assert t["f"][0] == pytest.approx(_direct_f(F, tau, b), rel=2e-3)
+    h = 0.05
+    w = -(_direct_f(F, tau + h, b) - _direct_f(F, tau - h, b)) / (2 * h) / (2 * math.pi)
+    assert t["w"][0] == pytest.approx(w, rel=5e-3)
+    hF = 0.01 * F
+    zeta = -(_direct_f(F + hF, tau, b) - _direct_f(F - hF, tau, b)) / (2 * hF)
+    assert t["zeta"][0] == pytest.approx(zeta, rel=1e-2)
+
+
+def test_table_is_thermodynamically_consistent():
+    F, tau, b = 1.7, np.array([3.3, 11.1, 17.9]), 3.0
+    t = W.twist_part(F, tau, KB, KT, b)
+    h = 1e-4
+    dfdF = (W.twist_part(F + h, tau, KB, KT, b)["f"] - W.twist_part(F - h, tau, KB, KT, b)["f"]) \
+        / (2 * h)
+    dfdt = (W.twist_part(F, tau + h, KB, KT, b)["f"] - W.twist_part(F, tau - h, KB, KT, b)["f"]) \
+        / (2 * h)
+    np.testing.assert_allclose(t["zeta"], -dfdF, rtol=3e-3)
+    np.testing.assert_allclose(t["w"], -dfdt / (2 * math.pi), rtol=3e-3)
+
+
+def test_discrete_chain_carries_less_writhe():
+    # docs/simulation.md: 22% less writhe than the continuum at b = 3 nm, 2 pN, 16 pN nm,
+    # the deficit linear in b (11% at 1.5 nm: here 3 nm against 2.5 nm, the table's range)
+    tau = np.array([16.0])
+    w0 = W.twist_part(2.0, tau, KB, KT)["w"][0]
+    w3 = W.twist_part(2.0, tau, KB, KT, 3.0)["w"][0]
+    w25 = W.twist_part(2.0, tau, KB, KT, 2.5)["w"][0]
+    assert 1.0 - w3 / w0 == pytest.approx(0.22, abs=0.02)
+    assert (1.0 - w25 / w0) / (1.0 - w3 / w0) == pytest.approx(2.5 / 3.0, abs=0.05)
+
+
+def test_out_of_range_is_refused():
+    lo, hi = W.discrete_range(KB, KT)
+    assert lo < 3.0 < hi
+    with pytest.raises(ParameterError, match="segment_length"):
+        W.twist_part(2.0, np.array([5.0]), KB, KT, segment_length=hi * 1.5)
+    m = get_model("domains")
+    with pytest.raises(ParameterError, match="segment_length must be 0"):
+        m.curve(2.0, [0.0, 5.0], {"segment_length": 0.5})
+    with pytest.raises(ParameterError, match="stretched='exact'"):
+        get_model("domains", stretched="moroz-nelson").curve(2.0, [0.0], {"segment_length": 3.0})
+
+
+def test_domains_pre_buckling_torque_is_the_simulations():
+    # before any domain forms, the domains model with the simulated chain's stretched part
+    # (b = 3 nm) has the reference sweep's torque to < 1% at 1-4 pN; the continuum is 2-3%
+    # below it (docs/simulation.md): the difference is the discreteness, not the model
+    m = get_model("domains")
+    for name, turns in (("F1_L750", 3.0), ("F2_L750", 6.0), ("F4_L750", 8.0)):
+        with open(DATA / f"{name}_points.csv") as fh:
+            rows = {float(r["turns"]): r for r in csv.DictReader(fh)}
+        r = rows[turns]
+        F = float(r["force_pN"])
+        sim = float(r["torque_pNnm"])
+        disc = m.curve(F, [turns], {"segment_length": 3.0}).torque_pNnm[0]
+        cont = m.curve(F, [turns]).torque_pNnm[0]
+        assert abs(disc / sim - 1.0) < 0.01, (name, disc, sim)
+        assert cont < disc
