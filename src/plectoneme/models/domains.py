@@ -24,7 +24,11 @@ Ingredients (docs/models.md, section "domains", has sources and equation numbers
 * A: twist -L tau^2 / (2 Kt); stretched part L f_s(tau) with f_s the worm-like chain free
   energy per length (Bouchiat et al. 1999 interpolation, relative to the free chain) plus
   the Moroz-Nelson twist-bend term (kT/Kb)[S(tau) - S(0)], S = sqrt(Kb F - tau^2/4 - kT^2/32)
-  (Moroz & Nelson 1997; Purohit 2008 eqs. 26-27); clamped ends -(kT/2) ln(S^2 / S(0)^2).
+  (Moroz & Nelson 1997; Purohit 2008 eqs. 26-27) or, by default (stretched="exact"), the
+  numerical ground state of the twisted chain (eq. W1, ``twisted_wlc``), for the continuum
+  (segment_length 0, DNA) or for the simulator's discrete chain of segment b
+  (segment_length b: its exact transfer matrix, ``simulation.discrete_table``); clamped
+  ends -(kT/2) ln(S^2 / S(0)^2).
 * B = f_p(tau) - f_s(tau): superhelix free energy per length, minimised over radius r and
   pitch angle alpha: Kb cos^4(alpha) / (2 r^2) + c kT / (A^(1/3) (2 r - d)^(2/3))
   - tau sin(2 alpha) / (2 r) (bending, entropic confinement of each strand by its partner
