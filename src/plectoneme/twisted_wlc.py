@@ -283,13 +283,18 @@ def _twist_from(t: dict[str, np.ndarray], force: float, tau: np.ndarray, Kb: flo
     return {"f": f, "w": w, "zeta": z, "dzeta_dF": dz_da * Kb / (kT * kT)}
 
 
-def write_table(path: Path = SHIPPED_TABLE) -> Path:
-    t = build_table()
+def save_table(path: Path, t: dict[str, np.ndarray]) -> Path:
+    """Write a table atomically (a temporary file, then renamed) and forget cached ones."""
     tmp = path.with_suffix(".tmp.npz")
     np.savez_compressed(tmp, **t)  # type: ignore[arg-type]
     tmp.replace(path)
     _table.cache_clear()
+    _discrete_table.cache_clear()
     return path
+
+
+def write_table(path: Path = SHIPPED_TABLE) -> Path:
+    return save_table(path, build_table())
 
 
 if __name__ == "__main__":  # pragma: no cover - maintenance command

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..twisted_wlc import DISCRETE_TABLE
+from ..twisted_wlc import DISCRETE_TABLE, save_table
 from ..units import KB_PN_NM_PER_K
 from .reference import discrete_twisted_ln_lambda
 
@@ -77,11 +77,7 @@ def build_table(n_x: int = N_X, n_m: int = N_M, progress: bool = True) -> dict[s
 
 
 def write_table(path: Path = DISCRETE_TABLE) -> Path:
-    t = build_table()
-    tmp = path.with_suffix(".tmp.npz")
-    np.savez_compressed(tmp, **t)  # type: ignore[arg-type]
-    tmp.replace(path)
-    return path
+    return save_table(path, build_table())
 
 
 if __name__ == "__main__":  # pragma: no cover - maintenance command
