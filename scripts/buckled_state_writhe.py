@@ -85,7 +85,7 @@ def diagnose(ladder: Path) -> list[dict]:
 def main(argv: list[str]) -> int:
     runs = Path(argv[1]) if len(argv) > 1 and not argv[1].startswith("--") else Path("/work/runs")
     out = {}
-    for ladder in sorted(runs.glob("F*_L*_transition")):
+    for ladder in sorted(runs.glob("F*_L*_transition*")):
         if not (ladder / "chains").is_dir():
             continue
         rows = diagnose(ladder)
