@@ -15,6 +15,7 @@ import csv
 from pathlib import Path
 
 from plectoneme.simulation.plotting import compare_with_models, read_points_csv
+from plectoneme.validation import SIMULATION_SEGMENT_NM
 
 HERE = Path(__file__).resolve().parent
 FIG = HERE.parent / "figures"
@@ -26,7 +27,9 @@ def main() -> int:
         pts = read_points_csv(p)
         length = float(pts[0]["length_nm"])
         out = FIG / f"reference_{name}.png"
-        _, rows = compare_with_models(pts, out, length=length)
+        # domains as the simulated chain (segment 3 nm, d = 4 nm: run_reference.sh's defaults)
+        _, rows = compare_with_models(pts, out, length=length,
+                                      segment_length=SIMULATION_SEGMENT_NM)
         with open(FIG / f"reference_{name}_models.csv", "w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=["model", "turns", "extension_nm", "torque_pNnm"])
             w.writeheader()

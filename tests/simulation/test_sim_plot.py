@@ -55,3 +55,20 @@ def test_compare_with_models_rows(tmp_path):
     assert fe[0]["extension_nm"] > fe[2]["extension_nm"]  # buckled at 12 turns
     ct = [r for r in rows if "constant" in r["model"]]
     assert ct[2]["torque_pNnm"] == pytest.approx((2 * 205.0 * 2.0) ** 0.5, rel=1e-9)
+
+
+def test_compare_with_models_draws_domains_as_the_simulated_chain(tmp_path):
+    # domains against a simulation is the model of the simulated (discrete) chain where the
+    # discrete table covers its segment, the continuum otherwise, and the label says which
+    from plectoneme.simulation.plotting import compare_with_models
+
+    pts = [{"force_pN": 2.0, "turns": float(n), "extension_nm": 670.0 - n,
+            "extension_sem_nm": 1.0, "torque_pNnm": 3.3 * n, "torque_sem_pNnm": 0.1}
+           for n in (0.0, 4.0, 6.0)]
+    _f, rows3 = compare_with_models(pts, tmp_path / "a.png", segment_length=3.0)
+    _f, rows0 = compare_with_models(pts, tmp_path / "b.png", segment_length=0.5)
+    d3 = [r for r in rows3 if r["model"] == "domains"]
+    d0 = [r for r in rows0 if r["model"] == "domains (continuum)"]
+    assert len(d3) == 3 and len(d0) == 3
+    # the discrete chain carries less writhe: more twist, more torque before buckling
+    assert d3[2]["torque_pNnm"] > d0[2]["torque_pNnm"] * 1.01

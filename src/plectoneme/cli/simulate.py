@@ -158,7 +158,9 @@ def _plot(points: list[dict[str, Any]], path: Path, opts: dict[str, Any]) -> Non
 
     shared = {k: opts[k] for k in ("bend_modulus", "twist_modulus", "temperature")}
     with atomic_path(path) as tmp:
-        _, rows = compare_with_models(points, tmp, length=opts["length"], params=shared)
+        _, rows = compare_with_models(points, tmp, length=opts["length"], params=shared,
+                                      segment_length=opts["segment_length"],
+                                      diameter=opts["diameter"])
     text = h.table_csv(["model", "turns", "extension_nm", "torque_pNnm"], rows)
     h.write_text(str(path.with_name(path.stem + "_models.csv")), text)
 

@@ -138,15 +138,20 @@ def read_points_csv(path) -> list[dict]:
 
 
 def compare_with_models(points, path=None, *, length: float = 750.0,
-                        params: dict | None = None):
-    """The simulated hat curve against purohit2008 (both closures) and marko2007.
+                        params: dict | None = None, segment_length: float | None = 3.0,
+                        diameter: float | None = None):
+    """The simulated hat curve against purohit2008 (both closures), marko2007 and domains.
 
     Model curves at the simulation's force and length; ``params`` may give the other
     shared model parameters (bend_modulus, twist_modulus, temperature), default the
-    models' defaults (issue #6, item 4).
+    models' defaults (issue #6, item 4).  ``segment_length``: the simulated chain's segment;
+    domains is drawn as the model of that discrete chain (its stretched part; docs/models.md)
+    where its table covers it, else (or with None) as the continuum, labelled so;
+    ``diameter``: the simulation's hard core, domains' d (default: the model's 4 nm).
     Returns (figure, rows) where rows hold the model numbers at the simulated turns.
     """
     from ..models import get_model
+    from ..models.domains import Domains
 
     force = float(points[0]["force_pN"])
     turns = np.array(sorted(p["turns"] for p in points))
@@ -159,6 +164,17 @@ def compare_with_models(points, path=None, *, length: float = 750.0,
                          ("marko2007", get_model("marko2007")),
                          ("domains", get_model("domains"))):
         mp = dict(params or {}, length=length)
+        if isinstance(model, Domains) and diameter is not None:
+            mp["diameter"] = diameter
+        if isinstance(model, Domains) and segment_length:
+            try:
+                model.domain_params(force, dict(mp, segment_length=segment_length))
+                mp["segment_length"] = segment_length
+            except ParameterError as exc:
+                if "segment_length" in str(exc):  # outside the discrete chain's table
+                    label = "domains (continuum)"
+                else:                              # out of range anyway: said below
+                    mp["segment_length"] = segment_length
         try:
             c = model.curve(force, dense, mp)
             at = model.curve(force, turns, mp)
