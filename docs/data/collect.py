@@ -99,8 +99,9 @@ def _summary_of(points: list[dict]) -> dict:
 def main(argv: list[str]) -> int:
     """Merge the runs of each condition F{F}_L{L} (the main ladder and, where they were run,
     supplementary ladders ``F{F}_L{L}_SUFFIX``: a finer ``_transition`` ladder, better swaps
-    across the transition, a longer ``_plateau`` ladder and a 4x longer
-    ``_transition_long`` ladder across the transition, applied in that order: a later
+    across the transition, a 4x longer ``_transition_long`` ladder across it, and a longer
+    ``_plateau`` ladder after it (the longest equilibration, 2e6 moves: it wins the
+    post-buckling turns it shares with a transition ladder), applied in that order: a later
     ladder's points take precedence at the turns it shares with an earlier one), write the
     tables and print the reference table."""
     runs = Path(argv[1]) if len(argv) > 1 else Path("/work/runs")
@@ -111,7 +112,7 @@ def main(argv: list[str]) -> int:
     for d in sorted(runs.glob("F*_L*")):
         if d.is_dir() and (d / "summary.csv").exists():
             conditions.setdefault("_".join(d.name.split("_")[:2]), []).append(d)
-    order = {"": 0, "transition": 1, "plateau": 2, "transition_long": 3}
+    order = {"": 0, "transition": 1, "transition_long": 2, "plateau": 3}
     for name, dirs in sorted(conditions.items()):
         # the main ladder first, then the supplementary ones (unknown suffixes after them)
         dirs.sort(key=lambda d: (order.get("_".join(d.name.split("_")[2:]), 3), d.name))

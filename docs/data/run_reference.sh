@@ -47,7 +47,8 @@ plectoneme simulate --force 2 --length 375 --turns 3.5 3.75 4 4.25 4.5 4.75 5 --
 # fourth session of 2026-12-16 (21:49 UTC on): 4x longer ladders across the transitions
 # still resting on main-ladder values (0.5 pN; 3 and 4 pN, whose jump errors were 10.3 and
 # 8.5 nm; 1 pN at 1500 nm), seed 2027, 6e6 + 1e6 moves per chain; collect.py applies the
-# "_transition_long" ladders after the "_transition" and "_plateau" ones
+# "_transition_long" ladders after the "_transition" ones and before the "_plateau" one
+# (4 pN: the plateau ladder's 2e6-move equilibration wins its shared turns 11 and 12)
 plectoneme simulate --force 0.5 --length 750 --turns 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 1 --no-progress --out $RUNS/F0.5_L750_transition > $RUNS/F0.5_L750_transition.log 2>&1
 plectoneme simulate --force 3 --length 750 --turns 8 8.5 8.75 9 9.25 9.5 9.75 10 10.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 1 --no-progress --out $RUNS/F3_L750_transition_long > $RUNS/F3_L750_transition_long.log 2>&1
 plectoneme simulate --force 1 --length 1500 --turns 8.5 8.75 9 9.25 9.5 10 10.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F1_L1500_transition > $RUNS/F1_L1500_transition.log 2>&1
