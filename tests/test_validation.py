@@ -139,3 +139,30 @@ def test_simulation_segment_is_the_simulators_default():
     cal = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(cal)
     assert cal.calibrate.__defaults__[-1] == V.SIMULATION_SEGMENT_NM
+
+
+def test_collect_merges_ladders_in_their_order(tmp_path):
+    # docs/data/collect.py: main ladder, then _transition, _transition_long, _plateau; a
+    # later ladder wins the turns it shares with an earlier one (4 pN: the plateau ladder,
+    # the longest equilibration, keeps 11 and 12 turns against the transition ladders)
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location("collect", root / "docs" / "data" / "collect.py")
+    assert spec is not None and spec.loader is not None
+    col = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(col)
+    ladders = {"F4_L750": (10, 11, 12, 13), "F4_L750_plateau": (11, 12, 13),
+               "F4_L750_transition_long": (10, 11, 12), "F4_L750_transition": (10, 10.5)}
+    dirs = []
+    for name, turns in ladders.items():
+        d = tmp_path / name
+        d.mkdir()
+        (d / "results.csv").write_text("turns,extension_nm\n" + "".join(
+            f"{t},{len(name)}\n" for t in turns))
+        dirs.append(d)
+    points, _ = col.merge_condition(dirs)
+    got = {float(p["turns"]): p["ladder"] for p in points}
+    assert got == {10.0: "F4_L750_transition_long", 10.5: "F4_L750_transition",
+                   11.0: "F4_L750_plateau", 12.0: "F4_L750_plateau", 13.0: "F4_L750_plateau"}

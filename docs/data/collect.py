@@ -80,6 +80,27 @@ def _hist_rows(d: Path) -> dict[float, list[str]]:
     return out
 
 
+#: the order in which a condition's ladders are applied (later wins shared turns); unknown
+#: suffixes come after these, by name
+LADDER_ORDER = {"": 0, "transition": 1, "transition_long": 2, "plateau": 3}
+
+
+def merge_condition(dirs: list[Path]) -> tuple[list[dict], dict[float, list[str]]]:
+    """One condition's points (sorted by turns) and histogram rows from its ladders: the
+    main ladder first, then the supplementary ones in LADDER_ORDER, a later ladder's point
+    replacing an earlier one's at the same turns."""
+    def key(d: Path) -> tuple[int, str]:
+        return (LADDER_ORDER.get("_".join(d.name.split("_")[2:]), len(LADDER_ORDER)), d.name)
+
+    merged: dict[float, dict] = {}
+    hists: dict[float, list[str]] = {}
+    for d in sorted(dirs, key=key):
+        for r in _points_of(d):
+            merged[_f(r["turns"])] = r
+        hists.update(_hist_rows(d))
+    return [merged[t] for t in sorted(merged)], hists
+
+
 def _summary_of(points: list[dict]) -> dict:
     """The transition summary of merged points (the sweep's own code)."""
     from plectoneme.simulation.sweep import SUMMARY_COLUMNS, sweep_summary
@@ -112,17 +133,8 @@ def main(argv: list[str]) -> int:
     for d in sorted(runs.glob("F*_L*")):
         if d.is_dir() and (d / "summary.csv").exists():
             conditions.setdefault("_".join(d.name.split("_")[:2]), []).append(d)
-    order = {"": 0, "transition": 1, "transition_long": 2, "plateau": 3}
     for name, dirs in sorted(conditions.items()):
-        # the main ladder first, then the supplementary ones (unknown suffixes after them)
-        dirs.sort(key=lambda d: (order.get("_".join(d.name.split("_")[2:]), 3), d.name))
-        merged: dict[float, dict] = {}
-        hists: dict[float, list[str]] = {}
-        for d in dirs:
-            for r in _points_of(d):
-                merged[_f(r["turns"])] = r
-            hists.update(_hist_rows(d))
-        points = [merged[t] for t in sorted(merged)]
+        points, hists = merge_condition(dirs)
         cols = list(points[0].keys())
         with (HERE / f"{name}_points.csv").open("w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=cols, lineterminator="\n")
