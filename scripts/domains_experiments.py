@@ -2,6 +2,7 @@
 
     PYTHONPATH=src python scripts/domains_experiments.py wall DEGREES
     PYTHONPATH=src python scripts/domains_experiments.py lnlp ALPHA [L0_NM]
+    PYTHONPATH=src python scripts/domains_experiments.py lnlpl ALPHA [L0_LAMBDA]
     PYTHONPATH=src python scripts/domains_experiments.py discrete [B_NM]
     PYTHONPATH=src python scripts/domains_experiments.py floor NM
     PYTHONPATH=src python scripts/domains_experiments.py family FORCE TORQUE
@@ -20,6 +21,8 @@ curves below), and prints the six summary quantities at 1-4 pN
   n domains of a state taken as equal shares): a size-dependent cost that keeps short
   domains short.  Not a term of the model: it tests whether such a cost is what the jump
   misses;
+* ``lnlpl``: the same with the length in units of lambda = sqrt(Kb/F) (ALPHA, L0 in lambda,
+  default 2), a force-scaled length;
 * ``discrete`` (superseded: the model's ``segment_length`` does this from a shipped table,
   and the calibration now uses it): the stretched part's twist term from the simulator's own discrete chain
   (segment B_NM, default 3 nm: ``simulation.reference.discrete_twisted_wlc``, Kb = 205,
@@ -89,13 +92,14 @@ def use_wall(degrees: float) -> None:
     W._table = lambda: table  # type: ignore[assignment]
 
 
-def use_lnlp(alpha: float, l0: float) -> None:
+def use_lnlp(alpha: float, l0: float, per_lambda: bool = False) -> None:
     orig = D._states
 
     def states(p, lam, *args):  # type: ignore[no-untyped-def]
         n, Lp, lnW, lfree, lo, hi = orig(p, lam, *args)
         share = np.where(n > 0, Lp / np.maximum(n, 1.0), 0.0)
-        return n, Lp, lnW - alpha * n * np.log1p(share / l0), lfree, lo, hi
+        scale = l0 * lam if per_lambda else l0   # lnlpl: L0 in units of lambda = sqrt(Kb/F)
+        return n, Lp, lnW - alpha * n * np.log1p(share / scale), lfree, lo, hi
 
     D._states = states  # type: ignore[assignment]
 
@@ -172,7 +176,7 @@ def main(argv: list[str]) -> int:
         return 0
     # one experiment or several in a row (e.g. ``wall 100 lnlp 2 10``): each takes its
     # numbers up to the next experiment's name
-    known = ("wall", "lnlp", "discrete", "floor")
+    known = ("wall", "lnlp", "lnlpl", "discrete", "floor")
     if not argv or argv[0] not in known:
         print(__doc__)
         return 2
@@ -191,6 +195,8 @@ def main(argv: list[str]) -> int:
             D.DETECT_MIN_SUPERHELIX_NM = args[0]
         elif name == "lnlp":
             use_lnlp(args[0], args[1] if len(args) > 1 else 10.0)
+        elif name == "lnlpl":
+            use_lnlp(args[0], args[1] if len(args) > 1 else 2.0, per_lambda=True)
         else:
             use_discrete(args[0] if args else 3.0)
         i = j
