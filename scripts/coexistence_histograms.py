@@ -36,6 +36,7 @@ import numpy as np
 
 from plectoneme.models import domains as D
 from plectoneme.models import get_model
+from plectoneme.validation import SIMULATION_SEGMENT_NM
 
 
 def _rows(path: Path) -> list[dict]:
@@ -84,7 +85,9 @@ def analyse(data: Path, runs: Path | None) -> list[dict]:
         cnt = np.array([_f(r["count"]) for r in hrows])
         x = 0.5 * (left + right)
         sim_p = cnt / cnt.sum()
-        sol = model.solve(force, [turns], {"length": length})
+        # the model of the simulated chain (its 3-nm segments), as in every comparison
+        prm = {"length": length, "segment_length": SIMULATION_SEGMENT_NM}
+        sol = model.solve(force, [turns], prm)
         fine = np.linspace(left.min() - 100.0, right.max() + 100.0, 4001)
         dens = D.extension_distribution(sol, 0, fine)
         dfine = fine[1] - fine[0]
@@ -94,9 +97,9 @@ def analyse(data: Path, runs: Path | None) -> list[dict]:
         # the model at the turns where its P(buckled) equals the simulation's here (removes
         # the small offset of the buckling point; 0.01-turn grid within +-1.5 turns)
         grid = turns + np.arange(-1.5, 1.5 + 1e-9, 0.01)
-        pg = model.solve(force, grid, {"length": length})["p_buckled"]
+        pg = model.solve(force, grid, prm)["p_buckled"]
         t_eq = float(grid[int(np.nanargmin(np.abs(pg - _f(best["p_buckled"]))))])
-        sol_eq = model.solve(force, [t_eq], {"length": length})
+        sol_eq = model.solve(force, [t_eq], prm)
         dens_eq = D.extension_distribution(sol_eq, 0, fine)
         zu_m, zb_m = float(sol_eq["extension_unbuckled_nm"][0]), float(sol_eq["extension_buckled_nm"][0])
         Jm = zu_m - zb_m

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from plectoneme.models import get_model
+from plectoneme.validation import SIMULATION_SEGMENT_NM
 
 
 def wfit(x: np.ndarray, y: np.ndarray, s: np.ndarray) -> tuple[float, float, float]:
@@ -65,7 +66,8 @@ def analyse(data: Path) -> list[dict]:
         tt = np.arange(tb + 1.0, tb + 6.0 + 1e-9, 0.25)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            r = model.solve(F, tt, {"length": L}, states=False)
+            r = model.solve(F, tt, {"length": L, "segment_length": SIMULATION_SEGMENT_NM},
+                            states=False)
         ok = np.isfinite(r["extension_nm"])
         wr = r["writhe_stretched_turns"] + r["writhe_plectoneme_turns"] + r["writhe_loops_turns"]
         mz = float(np.polyfit(tt[ok], r["extension_nm"][ok], 1)[0])

@@ -36,6 +36,7 @@ from plectoneme.models import get_model
 from plectoneme.simulation.detect import DetectorSettings, detect_plectonemes
 from plectoneme.simulation.model import ChainModel
 from plectoneme.simulation.sampler import simulate
+from plectoneme.validation import SIMULATION_SEGMENT_NM
 
 
 def read_snapshot(path: str) -> tuple[np.ndarray, float]:
@@ -81,7 +82,10 @@ def classify(directory: str, segment_length: float) -> dict:
 
 def model_anatomy(force: float, turns: float, length: float) -> dict:
     m = get_model("domains")
-    r = m.solve(force, np.array([turns]), {"length": length})
+    # the model of the simulated chain (fourth session; the table in docs/models.md was made
+    # with the continuum's stretched part and the calibration of its time)
+    r = m.solve(force, np.array([turns]), {"length": length,
+                                           "segment_length": SIMULATION_SEGMENT_NM})
     P, q = r["_P"][:, 0], r["_detected_state"][:, 0]
     n, e = r["_n"], r["_ext_state"][:, 0]
 
