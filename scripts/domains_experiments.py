@@ -78,14 +78,8 @@ def use_wall(degrees: float) -> None:
         e0 = W.ground_state(a, 0.0, wall)
         for j, mj in enumerate(m):
             d[i, j] = W.ground_state(a, 2 * mj * math.sqrt(a), wall) - e0
-    dm = np.gradient(d, m, axis=1, edge_order=2)
-    dm[:, 0] = 0.0
-    dx = np.gradient(d, x, axis=0, edge_order=2)
-    z = -(dx - 0.5 * m[None, :] * dm) / np.exp(x)[:, None]
-    zm = np.gradient(z, m, axis=1, edge_order=2)
-    zm[:, 0] = 0.0
     # the stretched state's range (max_torque) stays that of the shipped table
-    table = {"x": x, "m": m, "delta": d, "delta_m": dm, "zeta": z, "zeta_m": zm,
+    table = {"x": x, "m": m, **W.fields_from_delta(x, m, d),
              "m_valid": np.interp(x, W._table()["x"], W._table()["m_valid"]),
              "wall": np.array(W.WALL),
              "n_theta": np.array(W.N_THETA)}

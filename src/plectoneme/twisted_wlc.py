@@ -221,6 +221,22 @@ def discrete_range(Kb: float, kT: float) -> tuple[float, float]:
     return float(boa[0] * A), float(boa[-1] * A)
 
 
+def check_segment_length(segment_length: float, Kb: float, kT: float) -> float:
+    """segment_length itself if it is 0 (the continuum) or inside the discrete chain's
+    table at bend modulus Kb (b / A on the table's slices), else a ParameterError."""
+    if segment_length == 0.0:
+        return 0.0
+    grid = _discrete_table()["b_over_A"]
+    boa = segment_length * kT / Kb
+    if not (grid[0] - 1e-9 <= boa <= grid[-1] + 1e-9):
+        lo, hi = discrete_range(Kb, kT)
+        raise ParameterError(
+            f"segment_length must be 0 (the continuum) or in [{lo:.3g}, {hi:.3g}] nm at bend "
+            f"modulus {Kb:g} pN nm^2 and kT = {kT:.3g} pN nm (the discrete chain's table holds "
+            f"b / (Kb/kT) in [{grid[0]:g}, {grid[-1]:g}]), got {segment_length:g}")
+    return segment_length
+
+
 def twist_part(force: float, tau: np.ndarray, Kb: float, kT: float,
                segment_length: float = 0.0) -> dict[str, np.ndarray]:
     """The twist-induced part of the stretched chain per length at force F and torques tau.
@@ -234,16 +250,10 @@ def twist_part(force: float, tau: np.ndarray, Kb: float, kT: float,
     """
     tau = np.asarray(tau, dtype=float)
     a = Kb * force / (kT * kT)
-    if segment_length > 0.0:
+    if check_segment_length(segment_length, Kb, kT) > 0.0:
         t = _discrete_table()
         boa = segment_length * kT / Kb
         grid = t["b_over_A"]
-        if not (grid[0] - 1e-9 <= boa <= grid[-1] + 1e-9):
-            lo, hi = discrete_range(Kb, kT)
-            raise ParameterError(
-                f"segment_length must be in [{lo:.3g}, {hi:.3g}] nm at bend modulus {Kb:g} "
-                f"pN nm^2 (the discrete chain's table holds b/A in [{grid[0]:g}, "
-                f"{grid[-1]:g}]), or 0 for the continuum; got {segment_length:g}")
         k = int(np.clip(np.searchsorted(grid, boa) - 1, 0, grid.size - 2))
         wt = (boa - grid[k]) / (grid[k + 1] - grid[k])
         parts = [_twist_from({"x": t["x"], "m": t["m"],
@@ -281,6 +291,21 @@ def _twist_from(t: dict[str, np.ndarray], force: float, tau: np.ndarray, Kb: flo
     w = -np.sign(tau) * (kT / (2.0 * math.pi * Kb)) * dm / (2.0 * math.sqrt(a))
     dz_da = (zx - 0.5 * m * zm) / a
     return {"f": f, "w": w, "zeta": z, "dzeta_dF": dz_da * Kb / (kT * kT)}
+
+
+def fields_from_delta(x: np.ndarray, m: np.ndarray, delta: np.ndarray
+                      ) -> dict[str, np.ndarray]:
+    """A table's slope and extension fields from Delta(x, m) on its nodes alone (second-order
+    differences; for tables built from eigenvalues without the eigenvectors' moments):
+    delta_m = d Delta/dm, zeta = -(d Delta/da at fixed u) = -(d/dx - (m/2) d/dm) Delta / a,
+    zeta_m = d zeta/dm, with the slopes in m zero at m = 0 (Delta is even in m)."""
+    dm = np.asarray(np.gradient(delta, m, axis=1, edge_order=2))
+    dm[:, 0] = 0.0
+    dx = np.asarray(np.gradient(delta, x, axis=0, edge_order=2))
+    z = -(dx - 0.5 * m[None, :] * dm) / np.exp(x)[:, None]
+    zm = np.asarray(np.gradient(z, m, axis=1, edge_order=2))
+    zm[:, 0] = 0.0
+    return {"delta": delta, "delta_m": dm, "zeta": z, "zeta_m": zm}
 
 
 def save_table(path: Path, t: dict[str, np.ndarray]) -> Path:

@@ -46,6 +46,11 @@ def test_shipped_table_matches_its_builder():
     tau = 2.0 * float(t["m"][j]) * math.sqrt(a) * KT
     want = _direct_f(F, tau, b, Kb) * Kb / KT**2
     assert t["delta"][k, i, j] == pytest.approx(want, rel=1e-10, abs=1e-13)
+    # the slope and extension fields are the builder's differences of delta
+    for q in range(t["b_over_A"].size):
+        f = W.fields_from_delta(t["x"], t["m"], t["delta"][q])
+        for key in ("delta_m", "zeta", "zeta_m"):
+            np.testing.assert_allclose(t[key][q], f[key], rtol=1e-12, atol=1e-15)
 
 
 @pytest.mark.parametrize("F, tau, b", [(2.0, 16.0, 3.0), (0.8, 7.3, 3.0), (3.3, 24.0, 3.4)])

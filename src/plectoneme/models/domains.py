@@ -60,7 +60,7 @@ from ..curves import HatCurve, slope_and_plateau
 from ..errors import ParameterError
 from ..interp import CubicHermite
 from ..params import check_positive
-from ..twisted_wlc import discrete_range, max_torque, twist_part
+from ..twisted_wlc import check_segment_length, max_torque, twist_part
 from ..units import KB_PN_NM_PER_K
 from .base import COMMON, Model, ParamSpec, register
 
@@ -638,6 +638,9 @@ def _prepared(p: DomainParams) -> tuple[float, dict[str, Any], tuple[np.ndarray,
     Fnode[:, 0] = T["A"][0] + Lp * T["B"][0] + n * T["C"][0]
     np.cumsum(-TWO_PI * 0.5 * dtau * (Lk[:, 1:] + Lk[:, :-1]), axis=1, out=Fnode[:, 1:])
     Fnode[:, 1:] += Fnode[:, :1]
+    # dLk/dtau of the three coefficients, for the Gaussian term of eq. (D2)
+    for k in ("a", "b", "c"):
+        T["d" + k] = np.gradient(T[k], dtau)
     for arr in (*T.values(), *st, Lk, Fnode):
         if isinstance(arr, np.ndarray):
             arr.flags.writeable = False
@@ -696,7 +699,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     tau = T["tau"]
     n_all, Lp_all, lnW, lfree, cell_lo, cell_hi = st
     dtau = tau[1] - tau[0]
-    da, db, dc = (np.gradient(T[k], dtau) for k in ("a", "b", "c"))
+    da, db, dc = T["da"], T["db"], T["dc"]  # dLk/dtau of a, b, c (_prepared)
     target = np.abs(turns)
     if np.any(np.diff(target) < 0):
         raise ValueError("_solve_points needs sorted turns")
@@ -808,8 +811,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         t1 = xa[j1] + LL_ * xb[j1] + nn_ * xc[j1]
         return (t0, t1) if pair else t0 + frac * (t1 - t0)
 
-    top = np.max(lw, axis=0)
-    ok = np.isfinite(top)
+    ok = np.isfinite(top)  # top: the largest ln weight at each point, from the blocks above
     top_safe = np.where(ok, top, 0.0)
     w = np.exp(lw - top_safe[None, :])
     Z = w.sum(axis=0)
@@ -961,18 +963,10 @@ class Domains(Model):
                 f"for the domains model at {force:g} pN (lambda = sqrt(Kb/F) = {lam:.1f} nm: a "
                 f"shorter molecule has no room for a domain's end loop and the walls' excluded "
                 f"zones), got {p['length']:g}")
-        b = p["segment_length"]
-        if b > 0:
-            if self.options["stretched"] != "exact":
-                raise ParameterError("segment_length > 0 (the discrete chain) needs "
-                                     "stretched='exact', got stretched='moroz-nelson'")
-            lo, hi = discrete_range(p["bend_modulus"], kT)
-            if not (lo * (1 - 1e-9) <= b <= hi * (1 + 1e-9)):
-                raise ParameterError(
-                    f"segment_length must be 0 (the continuum) or in [{lo:.3g}, {hi:.3g}] nm "
-                    f"at bend modulus {p['bend_modulus']:g} pN nm^2 and "
-                    f"{p['temperature']:g} K (the discrete chain's table holds b / (Kb/kT) "
-                    f"in [0.04, 0.1]), got {b:g}")
+        b = check_segment_length(p["segment_length"], p["bend_modulus"], kT)
+        if b > 0 and self.options["stretched"] != "exact":
+            raise ParameterError("segment_length > 0 (the discrete chain) needs "
+                                 "stretched='exact', got stretched='moroz-nelson'")
         return DomainParams(check_positive("force", force, "pN"), p["length"], p["bend_modulus"],
                             p["twist_modulus"], p["temperature"], p["diameter"],
                             p["confinement"], p["loop_free_energy"],

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..twisted_wlc import DISCRETE_TABLE, save_table
+from ..twisted_wlc import DISCRETE_TABLE, fields_from_delta, save_table
 from ..units import KB_PN_NM_PER_K
 from .reference import discrete_twisted_ln_lambda
 
@@ -61,13 +61,7 @@ def build_table(n_x: int = N_X, n_m: int = N_M, progress: bool = True) -> dict[s
             l0 = ln_lambda(F, 0.0)
             for j, mj in enumerate(m):
                 d[i, j] = -(A / b) * (ln_lambda(F, 2.0 * mj * math.sqrt(a) * kT) - l0)
-        dm = np.asarray(np.gradient(d, m, axis=1, edge_order=2))
-        dm[:, 0] = 0.0                                   # Delta is even in m
-        dx = np.asarray(np.gradient(d, x, axis=0, edge_order=2))
-        z = -(dx - 0.5 * m[None, :] * dm) / np.exp(x)[:, None]   # -(d/da at fixed u)
-        zm = np.asarray(np.gradient(z, m, axis=1, edge_order=2))
-        zm[:, 0] = 0.0
-        for key, v in (("delta", d), ("delta_m", dm), ("zeta", z), ("zeta_m", zm)):
+        for key, v in fields_from_delta(x, m, d).items():
             fields[key].append(v)
         if progress:
             print(f"slice {k + 1}/{len(B_OVER_A)} (b/A = {boa:g}) done, "
