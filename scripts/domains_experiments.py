@@ -6,6 +6,9 @@
     PYTHONPATH=src python scripts/domains_experiments.py discrete [B_NM]
     PYTHONPATH=src python scripts/domains_experiments.py floor NM
     PYTHONPATH=src python scripts/domains_experiments.py family FORCE TORQUE
+    PYTHONPATH=src python scripts/domains_experiments.py measure POWER
+    PYTHONPATH=src python scripts/domains_experiments.py fitp [DATA_DIR]
+    PYTHONPATH=src python scripts/domains_experiments.py needed [DATA_DIR]
     PYTHONPATH=src python scripts/domains_experiments.py wall 100 lnlp 2   (several at once)
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
@@ -32,6 +35,18 @@ curves below), and prints the six summary quantities at 1-4 pN
   default 12 nm from the simulation's detector on an ideal domain with a circular loop):
   0 is the first version's contour rule alone ("lollipop"), 24 nm about the count with no
   contact at all from the loop and its neck (an upper bracket for the loop's shape).
+
+* ``measure``: W_n's measure lambda^(-POWER n) instead of lambda^(-2n) (the two zero-mode
+  scales, domains.MEASURE_LAMBDA_POWER): a domain free energy -kT (POWER - 2)/2 ln F more,
+  with its thermodynamic partner, the extension kT (POWER - 2)/(2F) more per domain.
+
+``fitp`` fits the power together with the two constants on the calibration sweep alone
+(F = 2 pN, L = 750 nm, the calibration's objective), prints the chi^2 profile in the
+power, then the validation table of every condition in DATA_DIR (default docs/data) with
+the three fitted numbers.  ``needed`` is not a model either: for each condition of
+DATA_DIR, the loop_free_energy at which the default model buckles (P(buckled) = 1/2)
+where the simulation does, i.e. the domain free energy that condition asks for, and the
+jump and overshoot there.
 
 ``family`` is not a recalibration: it prints the Coyne family (Purohit eqs. 8, 25; z2 = z3
 = 1, z1 = 2 m'^2 - 1) as a path from the straight chain (m' = 1) to the end loop at the
@@ -161,7 +176,106 @@ def coyne_family(force: float, tau: float, Kb: float = 205.0, T: float = 300.0) 
     return rows
 
 
+DOCS_DATA = Path(__file__).resolve().parents[1] / "docs" / "data"
+
+
+def fit_power(table: dict) -> dict:
+    """(confinement, loop_free_energy, measure power) by the calibration's objective."""
+    from scipy.optimize import least_squares
+
+    F, t = float(table["force_pN"][0]), table["turns"]
+    z = table["extension_nm"]
+    ze = np.maximum(table["extension_sem_nm"], C.FLOORS["extension"])
+    q = table["torque_pNnm"]
+    qe = np.maximum(table["torque_sem_pNnm"], C.FLOORS["torque"])
+    pb = table["p_buckled"]
+    pe = np.maximum(np.nan_to_num(table["p_buckled_sem"]), C.FLOORS["p_buckled"])
+    model = get_model("domains")
+    prm = {"length": float(table["length_nm"][0]), "segment_length": C.SIMULATION_SEGMENT_NM}
+
+    def resid(c: float, lfe: float, power: float) -> np.ndarray:
+        D.MEASURE_LAMBDA_POWER = power
+        D._prepared.cache_clear()
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            k = model.curve(F, t, dict(prm, confinement=c, loop_free_energy=lfe))
+        return np.concatenate([(k.extension_nm - z) / ze, (k.torque_pNnm - q) / qe,
+                               (k.p_buckled - pb) / pe])
+
+    sol = least_squares(lambda x: resid(*x), x0=[0.57, -5.0, 4.0],
+                        bounds=([0.05, -40.0, -4.0], [3.0, 40.0, 14.0]),
+                        x_scale=[0.1, 1.0, 1.0], diff_step=1e-3)
+    dof = sol.fun.size - 3
+    chi2 = float(np.sum(sol.fun**2))
+    cov = np.linalg.inv(sol.jac.T @ sol.jac) * max(1.0, chi2 / dof)
+    err = np.sqrt(np.diag(cov))
+    profile = []
+    for power in (2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0):
+        s2 = least_squares(lambda x, pw=power: resid(x[0], x[1], pw), x0=[0.57, -5.0],
+                           bounds=([0.05, -40.0], [3.0, 40.0]), x_scale=[0.1, 1.0],
+                           diff_step=1e-3)
+        profile.append((power, float(np.sum(s2.fun**2)), float(s2.x[0]), float(s2.x[1])))
+    D.MEASURE_LAMBDA_POWER = float(sol.x[2])
+    D._prepared.cache_clear()
+    return {"confinement": float(sol.x[0]), "loop_free_energy": float(sol.x[1]),
+            "power": float(sol.x[2]), "errors": err.tolist(), "chi2": chi2, "dof": dof,
+            "correlation": (cov / np.outer(err, err)).round(2).tolist(), "profile": profile}
+
+
+def needed_costs(data: Path) -> list[str]:
+    """Per condition: the loop_free_energy that puts the default model's buckling where
+    the simulation's is."""
+    from scipy.optimize import brentq
+
+    from plectoneme.validation import find_conditions
+
+    model = get_model("domains")
+    out = []
+    for cond in find_conditions(data):
+        tb = float(cond.summary["buckling_turns"])
+        grid = np.arange(max(0.0, tb - 2.5), tb + 2.5, 0.02)
+
+        def summ(lfe: float, force: float = cond.force, length: float = cond.length,
+                 grid: np.ndarray = grid) -> dict:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                return model.curve(force, grid, {
+                    "length": length, "segment_length": C.SIMULATION_SEGMENT_NM,
+                    "loop_free_energy": lfe}).transition()
+
+        lfe = brentq(lambda x, tb=tb: summ(x)["buckling_turns"] - tb, -8.0, 6.0, xtol=1e-3)
+        s = summ(lfe)
+        out.append(f"  {cond.label}: buckles at {tb:.2f} turns with loop_free_energy "
+                   f"{lfe:+.2f} kT ({lfe - D.DEFAULT_LOOP_FREE_ENERGY_KT:+.2f} from the "
+                   f"calibrated {D.DEFAULT_LOOP_FREE_ENERGY_KT:g}); jump there "
+                   f"{s['jump_nm']:.1f} nm, overshoot {s['torque_overshoot_pNnm']:.2f} pN nm "
+                   f"(simulation {float(cond.summary['jump_nm']):.1f}, "
+                   f"{float(cond.summary['torque_overshoot_pNnm']):.2f})")
+    return out
+
+
 def main(argv: list[str]) -> int:
+    if argv and argv[0] == "needed":
+        print("\n".join(needed_costs(Path(argv[1]) if len(argv) > 1 else DOCS_DATA)))
+        return 0
+    if argv and argv[0] == "fitp":
+        from plectoneme.validation import count_misses, markdown_table, validate
+
+        data = Path(argv[1]) if len(argv) > 1 else DOCS_DATA
+        r = fit_power(C.read_table(data / "F2_L750_points.csv"))
+        e = r["errors"]
+        print(f"fitp: confinement {r['confinement']:.4f} +- {e[0]:.4f}, loop_free_energy "
+              f"{r['loop_free_energy']:.3f} +- {e[1]:.3f} kT, power {r['power']:.3f} +- "
+              f"{e[2]:.3f}, chi2/dof {r['chi2'] / r['dof']:.3f} ({r['dof']} dof); "
+              f"correlations {r['correlation']}")
+        for power, chi2, c, lfe in r["profile"]:
+            print(f"  power {power:g}: chi2 {chi2:.1f} (confinement {c:.4f}, "
+                  f"loop_free_energy {lfe:.3f} kT)")
+        res = validate(data, domains_params={"confinement": r["confinement"],
+                                             "loop_free_energy": r["loop_free_energy"]})
+        print(markdown_table(res))
+        print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
+        return 0
     if argv and argv[0] == "family" and len(argv) == 3:
         for r in coyne_family(float(argv[1]), float(argv[2])):
             print(f"m' = {r['m']:.3f}: eps {r['eps_kT']:.2f} kT, writhe {r['writhe']:.3f}, "
@@ -170,7 +284,7 @@ def main(argv: list[str]) -> int:
         return 0
     # one experiment or several in a row (e.g. ``wall 100 lnlp 2 10``): each takes its
     # numbers up to the next experiment's name
-    known = ("wall", "lnlp", "lnlpl", "discrete", "floor")
+    known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure")
     if not argv or argv[0] not in known:
         print(__doc__)
         return 2
@@ -187,6 +301,8 @@ def main(argv: list[str]) -> int:
             use_wall(args[0])
         elif name == "floor":
             D.DETECT_MIN_SUPERHELIX_NM = args[0]
+        elif name == "measure":
+            D.MEASURE_LAMBDA_POWER = args[0]
         elif name == "lnlp":
             use_lnlp(args[0], args[1] if len(args) > 1 else 10.0)
         elif name == "lnlpl":

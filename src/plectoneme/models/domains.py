@@ -119,6 +119,10 @@ MIN_LENGTH_LAMBDAS = 12.0
 #: smallest hard-core diameter (nm): the superhelix needs a hard core (phantom strands have
 #: no plectoneme); bare DNA is 2 nm, effective diameters 2.5-20 nm with salt
 MIN_DIAMETER_NM = 1.0
+#: W_n's measure is lambda^(-MEASURE_LAMBDA_POWER n) (one lambda per position and one per
+#: length: 2); its force dependence gives each domain the extension kT (power / 2) / F.
+#: Only scripts/domains_experiments.py ("measure") changes it.
+MEASURE_LAMBDA_POWER = 2.0
 
 
 # ----------------------------------------------------------------------------------------
@@ -591,7 +595,8 @@ def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.nd
         fr = free[ok]
         with np.errstate(divide="ignore"):
             lw = (n * np.log(fr) - math.lgamma(n + 1) + (n - 1) * np.log(np.where(Lp > 0, Lp, 1.0))
-                  - math.lgamma(n) - 2 * n * math.log(lam) + np.log(wq[ok]))
+                  - math.lgamma(n) - MEASURE_LAMBDA_POWER * n * math.log(lam)
+                  + np.log(wq[ok]))
         if n >= 2:
             lw = np.where(Lp > 0, lw, -np.inf)
         ns += [float(n)] * Lp.size
@@ -828,7 +833,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     # per-state extension (-dF_tau/dF at tau*) and its thermal variance kT d ext / dF
     ell_s = lin(T["loop_length"])
     ext_s = (lin(T["aF"], T["bF"], T["cF"])
-             + kT * nn * (1.0 / F + (nn + 1) * LOOP_CUT_S1[0] * lam
+             + kT * nn * (0.5 * MEASURE_LAMBDA_POWER / F + (nn + 1) * LOOP_CUT_S1[0] * lam
                           / (F * np.maximum(lfree[:, None], 1e-9))))
     ext_s = np.where(inside, ext_s, 0.0)
     ls = p.length - LL - nn * ell_s
