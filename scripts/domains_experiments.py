@@ -19,7 +19,8 @@ curves below), and prints the six summary quantities at 1-4 pN
 (750 nm), at 0.5 pN (750 nm), 2 pN (375 nm) and 1, 2 pN (1500 nm) on a 0.05-turn grid:
 
 * ``wall``: the stretched part's wall of eq. (W1) at DEGREES instead of 90 (the table is
-  rebuilt on a coarser 60 x 70 grid, ~10 s);
+  rebuilt on a coarser 60 x 70 grid, ~10 s); refused since the experiments use the
+  simulated chain (its discrete table has the forward hemisphere built in);
 * ``lnlp``: every domain pays an extra ALPHA kT ln(1 + Lp_i / L0) (L0 default 10 nm; the
   n domains of a state taken as equal shares): a size-dependent cost that keeps short
   domains short.  Not a term of the model: it tests whether such a cost is what the jump
@@ -84,6 +85,15 @@ QUANT = ("buckling_turns", "jump_nm", "post_buckling_slope_nm_per_turn",
 
 
 def use_wall(degrees: float) -> None:
+    if C.SIMULATION_SEGMENT_NM > 0:
+        # the calibration and the curves here are the simulated (discrete) chain's, whose
+        # stretched part is simulation.discrete_table (forward hemisphere built in), not W1:
+        # replacing W1's table would change nothing (it did nothing, silently, from the
+        # fourth session of 2026-12-16 on)
+        raise SystemExit("wall: acts on the continuum's W1 table, but these experiments use the "
+                         f"simulated chain (segment {C.SIMULATION_SEGMENT_NM:g} nm, "
+                         "simulation.discrete_table, its hemisphere built in); a wall test for "
+                         "it needs that table rebuilt with another wall")
     wall = degrees * math.pi / 180.0
     x = np.linspace(math.log(W.A_MIN), math.log(W.A_MAX), 60)
     m = np.linspace(0.0, W.M_MAX, 70)
@@ -243,7 +253,9 @@ def needed_costs(data: Path) -> list[str]:
                     "length": length, "segment_length": C.SIMULATION_SEGMENT_NM,
                     "loop_free_energy": lfe}).transition()
 
-        lfe = brentq(lambda x, tb=tb: summ(x)["buckling_turns"] - tb, -8.0, 6.0, xtol=1e-3)
+        lfe0 = D.DEFAULT_LOOP_FREE_ENERGY_KT
+        lfe = brentq(lambda x, tb=tb: summ(x)["buckling_turns"] - tb, lfe0 - 7.0, lfe0 + 7.0,
+                     xtol=1e-3)
         s = summ(lfe)
         out.append(f"  {cond.label}: buckles at {tb:.2f} turns with loop_free_energy "
                    f"{lfe:+.2f} kT ({lfe - D.DEFAULT_LOOP_FREE_ENERGY_KT:+.2f} from the "

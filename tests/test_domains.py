@@ -293,12 +293,14 @@ def test_a_curl_is_not_buckled_at_low_force():
     old = get_model("domains", detector="lollipop").solve(0.5, t, states=False)
     for k in ("extension_nm", "torque_pNnm", "free_energy"):
         np.testing.assert_allclose(new[k], old[k], rtol=1e-12)
-    rising = (t >= 1.75) & (t <= 4.0)  # P(buckled) 1e-3 .. 0.99
+    rising = (old["p_buckled"] > 1e-2) & (old["p_buckled"] < 0.99)
+    assert rising.sum() >= 4
     assert np.all(new["p_buckled"][rising] < old["p_buckled"][rising] - 5e-4)
     assert np.all(new["p_buckled"] <= old["p_buckled"] + 1e-12)
-    # buckling (P = 1/2) moves later by about a quarter turn
+    # buckling (P = 1/2) moves later (0.07 turns with the neck term of eq. D4, which makes
+    # every domain, curls included, rarer at low force; 0.2 turns without it)
     tb = [float(np.interp(0.5, r["p_buckled"], t)) for r in (new, old)]
-    assert 0.1 < tb[0] - tb[1] < 0.5
+    assert 0.02 < tb[0] - tb[1] < 0.5
     with pytest.raises(ParameterError, match="detector must be one of"):
         get_model("domains", detector="contacts")
 
@@ -337,3 +339,40 @@ def test_points_in_any_order_and_repeated(model):
     assert r["_P"].shape == (r["_n"].size, t.size)
     assert np.allclose(r["_P"].sum(axis=0), 1.0)
     assert np.array_equal(r["_P"][:, 0], r["_P"][:, 4])
+
+
+@pytest.mark.parametrize("F, t", [(0.5, 3.9), (2.0, 7.25), (4.0, 10.5)])
+def test_neck_term_weight_and_extension(F, t):
+    """Eq. (D4): the neck multiplies each state's weight by a^(NECK_POWER n), a = Kb F/kT^2,
+    and adds its thermodynamic partner -d(-NECK_POWER n kT ln a)/dF = NECK_POWER n kT / F to
+    the state's extension; nothing else of a state changes."""
+    prm = {"length": 750.0, "segment_length": 3.0}
+    with_neck = D.solve(get_model("domains").domain_params(F, prm), np.array([t]), states=True)
+    without = D.solve(get_model("domains", neck=False).domain_params(F, prm), np.array([t]),
+                      states=True)
+    key = {(n, lp): i for i, (n, lp) in enumerate(zip(without["_n"], without["_Lp"]))}
+    both = [(i, key[(n, lp)]) for i, (n, lp) in enumerate(zip(with_neck["_n"], with_neck["_Lp"]))
+            if (n, lp) in key]
+    i1, i0 = np.array(both).T
+    n = with_neck["_n"][i1]
+    assert np.unique(n).size >= 2  # states with different numbers of domains are compared
+    dz = with_neck["_ext_state"][i1, 0] - without["_ext_state"][i0, 0]
+    np.testing.assert_allclose(dz, D.NECK_POWER * n * KT / F, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(with_neck["_torque_state"][i1, 0],
+                               without["_torque_state"][i0, 0], rtol=1e-12)
+    a = KB * F / KT**2
+    lnr = np.log(with_neck["_P"][i1, 0]) - np.log(without["_P"][i0, 0]) - D.NECK_POWER * n * math.log(a)
+    assert np.ptp(lnr) < 1e-9  # the same factor for every state: only the normalisation differs
+
+
+def test_neck_option():
+    with pytest.raises(ParameterError, match="neck must be True or False"):
+        get_model("domains", neck="yes")
+    # neck=False with its own calibration (confinement 0.580, loop_free_energy -1.54 kT) is
+    # the model before eq. (D4): its 2 pN, 750 nm summaries as docs/models.md gave them in
+    # the fourth session of 2026-12-16 (fine grid: buckling 7.19 turns, jump 53.3 nm)
+    s = get_model("domains", neck=False).curve(
+        2.0, np.arange(0.0, 22.0, 0.05),
+        {"segment_length": 3.0, "confinement": 0.580, "loop_free_energy": -1.54}).transition()
+    assert s["buckling_turns"] == pytest.approx(7.19, abs=0.01)
+    assert s["jump_nm"] == pytest.approx(53.3, abs=0.1)

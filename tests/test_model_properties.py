@@ -119,7 +119,13 @@ def test_eq27_domain_edges():
 POINTS = [(1.0, 1.5), (2.0, 3.0), (2.0, -2.5), (3.0, 5.0), (1.0, 9.0), (2.0, 12.0)]
 
 
-def _derivative_mismatch(name: str, F: float, n: float, h: float = 1e-3) -> float | None:
+#: the central difference's step in turns: 1e-4 (with 1e-3 the truncation error of the
+#: domains curve, whose G'' varies on the scale of its Lp quadrature, reached 1.1e-4 at
+#: 1 pN, 9 turns; at 1e-4 it is 9e-8, the round-off ~1e-9)
+H_TURNS = 1e-4
+
+
+def _derivative_mismatch(name: str, F: float, n: float, h: float = H_TURNS) -> float | None:
     m = get_model(name)
     grid = np.array([n - h, n, n + h])
     c = m.curve(F, grid)

@@ -42,6 +42,11 @@ Ingredients (docs/models.md, section "domains", has sources and equation numbers
   length Lfree = L - Lp - (n + 1) l_x of the stretched part (surface and bead walls exclude
   half a loop each) and the division of Lp among n domains (Emanuel, Lanzani & Schiessel
   2013; Segers et al. 2024); a domain with no helix is a curl (Marko & Neukirch 2012).
+* the neck of each domain (eq. D4, option ``neck``, default on): the two strands meet at
+  the base of the superhelix, a contact whose weight scales as a^(3/2), a = Kb F / kT^2
+  (the legs' relative thermal displacement has variance (kT lambda / F) h(m) in each of
+  the two directions across the domain): free energy -(3/2) kT ln a and extension
+  +(3/2) kT / F per domain; its prefactor is part of ``loop_free_energy``.
 
 Units: nm, pN, pN nm, K; tau in pN nm; linking numbers in turns.
 """
@@ -82,8 +87,8 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
                         1.74080, 1.71803, 1.69117, 1.65841, 1.61606])
 
 #: calibrated effective constants (docs/models.md, "domains: calibration")
-DEFAULT_CONFINEMENT = 0.580
-DEFAULT_LOOP_FREE_ENERGY_KT = -1.54
+DEFAULT_CONFINEMENT = 0.562
+DEFAULT_LOOP_FREE_ENERGY_KT = 3.36
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
@@ -123,6 +128,17 @@ MIN_DIAMETER_NM = 1.0
 #: length: 2); its force dependence gives each domain the extension kT (power / 2) / F.
 #: Only scripts/domains_experiments.py ("measure") changes it.
 MEASURE_LAMBDA_POWER = 2.0
+#: eq. (D4), the neck of a domain: the two strands meet at the base of the superhelix, a
+#: contact of two points of the stretched legs in the two directions across the domain,
+#: whose relative thermal displacement has variance (kT lambda / F) h(m) in each (the legs'
+#: fluctuations at fixed m scale with lambda), so the contact's weight is its area times
+#: F / (2 pi kT lambda h), i.e. (area / (2 pi h A^2)) a^(3/2) with a = Kb F / kT^2, A = Kb/kT;
+#: the prefactor (the contact's size and h) is part of loop_free_energy.  Per domain:
+#: free energy -NECK_POWER kT ln a, extension NECK_POWER kT / F.
+NECK_POWER = 1.5
+#: model options: with the neck (default) or without it (the fourth session's model; its
+#: own calibration was confinement 0.580, loop_free_energy -1.54 kT)
+NECKS = (True, False)
 
 
 # ----------------------------------------------------------------------------------------
@@ -469,6 +485,7 @@ class DomainParams:
     stretched: str = "exact"  # twist part of the stretched chain: "exact" (W1) or "moroz-nelson"
     detector: str = "superhelix"  # how a domain is detected (DETECTORS)
     segment_length: float = 0.0  # nm; > 0: the stretched part is the simulator's discrete chain
+    neck: bool = True  # eq. (D4): each domain's neck contact, weight a^(3/2)
 
     @property
     def kT(self) -> float:
@@ -584,6 +601,8 @@ def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.nd
     and each node's cell (lo, hi) of the Lp integral (coarse steps at most h_max nm)."""
     L = p.length
     lx = 2.0 * LOOP_CUT_S1[0] * lam      # excluded length per domain (planar end loop)
+    a = p.bend_modulus * p.force / p.kT**2
+    neck = NECK_POWER if p.neck else 0.0  # eq. (D4)
     grid, wq, glo, ghi = lp_grid(L, h_max)
     ns, lps, lnw, lfree, los, his = [0.0], [0.0], [0.0], [L], [0.0], [0.0]
     for n in range(1, MAX_DOMAINS + 1):
@@ -596,7 +615,7 @@ def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.nd
         with np.errstate(divide="ignore"):
             lw = (n * np.log(fr) - math.lgamma(n + 1) + (n - 1) * np.log(np.where(Lp > 0, Lp, 1.0))
                   - math.lgamma(n) - MEASURE_LAMBDA_POWER * n * math.log(lam)
-                  + np.log(wq[ok]))
+                  + n * neck * math.log(a) + np.log(wq[ok]))
         if n >= 2:
             lw = np.where(Lp > 0, lw, -np.inf)
         ns += [float(n)] * Lp.size
@@ -833,7 +852,8 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     # per-state extension (-dF_tau/dF at tau*) and its thermal variance kT d ext / dF
     ell_s = lin(T["loop_length"])
     ext_s = (lin(T["aF"], T["bF"], T["cF"])
-             + kT * nn * (0.5 * MEASURE_LAMBDA_POWER / F + (nn + 1) * LOOP_CUT_S1[0] * lam
+             + kT * nn * ((0.5 * MEASURE_LAMBDA_POWER + (NECK_POWER if p.neck else 0.0)) / F
+                          + (nn + 1) * LOOP_CUT_S1[0] * lam
                           / (F * np.maximum(lfree[:, None], 1e-9))))
     ext_s = np.where(inside, ext_s, 0.0)
     ls = p.length - LL - nn * ell_s
@@ -934,14 +954,18 @@ class Domains(Model):
                   "plectoneme simulate"),
     )
 
-    def __init__(self, stretched: str = "exact", detector: str = "superhelix"):
+    def __init__(self, stretched: str = "exact", detector: str = "superhelix",
+                 neck: bool = True):
         if stretched not in STRETCHED:
             raise ParameterError(f"stretched must be one of {', '.join(STRETCHED)}, "
                                  f"got {stretched!r}")
         if detector not in DETECTORS:
             raise ParameterError(f"detector must be one of {', '.join(DETECTORS)}, "
                                  f"got {detector!r}")
-        self.options: dict[str, str] = {"stretched": stretched, "detector": detector}
+        if neck not in NECKS or not isinstance(neck, bool):
+            raise ParameterError(f"neck must be True or False, got {neck!r}")
+        self.options: dict[str, Any] = {"stretched": stretched, "detector": detector,
+                                        "neck": neck}
 
     def domain_params(self, force: float, params: Mapping[str, object] | None) -> DomainParams:
         p = self.resolve(params)
@@ -976,7 +1000,7 @@ class Domains(Model):
                             p["twist_modulus"], p["temperature"], p["diameter"],
                             p["confinement"], p["loop_free_energy"],
                             p["detect_min_contour"], self.options["stretched"],
-                            self.options["detector"], b)
+                            self.options["detector"], b, self.options["neck"])
 
     def solve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None,
