@@ -928,7 +928,11 @@ class Domains(Model):
     """Plectoneme domains with nucleation, positional entropy and a fluctuating superhelix.
 
     See the module docstring and docs/models.md ("domains").  Two effective constants:
-    ``confinement`` (c, dimensionless) and ``loop_free_energy`` (kT per domain).
+    ``confinement`` (c, dimensionless) and ``loop_free_energy`` (kT per domain, including
+    the prefactor of the neck term).  Options: ``stretched`` ("exact": eq. W1 or the
+    discrete chain's table; "moroz-nelson"), ``detector`` ("superhelix", "lollipop") and
+    ``neck`` (True: eq. D4, each domain's weight times a^(3/2), a = Kb F / kT^2; False: the
+    model before it, whose own calibration was c = 0.580, loop_free_energy = -1.54 kT).
     """
 
     name = "domains"
@@ -941,7 +945,8 @@ class Domains(Model):
         ParamSpec("confinement", DEFAULT_CONFINEMENT, "", 0.01, 5.0,
                   "effective constant c of the superhelix confinement free energy"),
         ParamSpec("loop_free_energy", DEFAULT_LOOP_FREE_ENERGY_KT, "kT", -40.0, 40.0,
-                  "effective free energy added to each end loop"),
+                  "effective free energy added to each domain (its end loop, and the "
+                  "prefactor of its neck contact, eq. D4)"),
         ParamSpec("detect_min_contour", DETECT_MIN_CONTOUR_NM, "nm", 0.0, 1000.0,
                   "a domain counts as buckled when its contour (end loop included) reaches "
                   "this and (detector 'superhelix', the default) it has >= 12 nm of "
