@@ -341,12 +341,15 @@ def test_points_in_any_order_and_repeated(model):
     assert np.array_equal(r["_P"][:, 0], r["_P"][:, 4])
 
 
-@pytest.mark.parametrize("F, t", [(0.5, 3.9), (2.0, 7.25), (4.0, 10.5)])
-def test_neck_term_weight_and_extension(F, t):
-    """Eq. (D4): the neck multiplies each state's weight by a^(NECK_POWER n), a = Kb F/kT^2,
-    and adds its thermodynamic partner -d(-NECK_POWER n kT ln a)/dF = NECK_POWER n kT / F to
-    the state's extension; nothing else of a state changes."""
-    prm = {"length": 750.0, "segment_length": 3.0}
+@pytest.mark.parametrize("F, t, kb, T", [(0.5, 3.9, KB, 300.0), (2.0, 7.25, KB, 300.0),
+                                         (4.0, 10.5, KB, 300.0), (2.0, 6.5, 160.0, 330.0)])
+def test_neck_term_weight_and_extension(F, t, kb, T):
+    """Eq. (D4): the neck multiplies each state's weight by (F l0^2 / (kT lambda))^n,
+    l0 = 1 nm, lambda = sqrt(Kb / F), and adds its thermodynamic partner
+    kT d/dF [n ln F^(3/2)] = NECK_POWER n kT / F to the state's extension; nothing else of a
+    state changes."""
+    prm = {"length": 750.0, "segment_length": 3.0, "bend_modulus": kb, "temperature": T}
+    kT = KB_PN_NM_PER_K * T
     with_neck = D.solve(get_model("domains").domain_params(F, prm), np.array([t]), states=True)
     without = D.solve(get_model("domains", neck=False).domain_params(F, prm), np.array([t]),
                       states=True)
@@ -357,11 +360,12 @@ def test_neck_term_weight_and_extension(F, t):
     n = with_neck["_n"][i1]
     assert np.unique(n).size >= 2  # states with different numbers of domains are compared
     dz = with_neck["_ext_state"][i1, 0] - without["_ext_state"][i0, 0]
-    np.testing.assert_allclose(dz, D.NECK_POWER * n * KT / F, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(dz, D.NECK_POWER * n * kT / F, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(with_neck["_torque_state"][i1, 0],
                                without["_torque_state"][i0, 0], rtol=1e-12)
-    a = KB * F / KT**2
-    lnr = np.log(with_neck["_P"][i1, 0]) - np.log(without["_P"][i0, 0]) - D.NECK_POWER * n * math.log(a)
+    # F l0^2 / (kT lambda): its Kb and T dependence is the contact density's, not a^(3/2)'s
+    factor = F / (kT * math.sqrt(kb / F))
+    lnr = np.log(with_neck["_P"][i1, 0]) - np.log(without["_P"][i0, 0]) - n * math.log(factor)
     assert np.ptp(lnr) < 1e-9  # the same factor for every state: only the normalisation differs
 
 

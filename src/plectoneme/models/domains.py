@@ -43,10 +43,11 @@ Ingredients (docs/models.md, section "domains", has sources and equation numbers
   half a loop each) and the division of Lp among n domains (Emanuel, Lanzani & Schiessel
   2013; Segers et al. 2024); a domain with no helix is a curl (Marko & Neukirch 2012).
 * the neck of each domain (eq. D4, option ``neck``, default on): the two strands meet at
-  the base of the superhelix, a contact whose weight scales as a^(3/2), a = Kb F / kT^2
-  (the legs' relative thermal displacement has variance (kT lambda / F) h(m) in each of
-  the two directions across the domain): free energy -(3/2) kT ln a and extension
-  +(3/2) kT / F per domain; its prefactor is part of ``loop_free_energy``.
+  the base of the superhelix, a contact whose weight is its area times F / (2 pi kT lambda
+  h(m)) (the legs' relative thermal displacement has variance (kT lambda / F) h(m) in each
+  of the two directions across the domain): free energy -kT ln(F l0^2 / (kT lambda)),
+  l0 = 1 nm, and extension +(3/2) kT / F per domain; the area and h are part of
+  ``loop_free_energy``.
 
 Units: nm, pN, pN nm, K; tau in pN nm; linking numbers in turns.
 """
@@ -88,7 +89,7 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
 
 #: calibrated effective constants (docs/models.md, "domains: calibration")
 DEFAULT_CONFINEMENT = 0.562
-DEFAULT_LOOP_FREE_ENERGY_KT = 3.36
+DEFAULT_LOOP_FREE_ENERGY_KT = -4.44
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
@@ -132,9 +133,11 @@ MEASURE_LAMBDA_POWER = 2.0
 #: contact of two points of the stretched legs in the two directions across the domain,
 #: whose relative thermal displacement has variance (kT lambda / F) h(m) in each (the legs'
 #: fluctuations at fixed m scale with lambda), so the contact's weight is its area times
-#: F / (2 pi kT lambda h), i.e. (area / (2 pi h A^2)) a^(3/2) with a = Kb F / kT^2, A = Kb/kT;
-#: the prefactor (the contact's size and h) is part of loop_free_energy.  Per domain:
-#: free energy -NECK_POWER kT ln a, extension NECK_POWER kT / F.
+#: the density at contact, F / (2 pi kT lambda h(m)): per domain the factor
+#: F l0^2 / (kT lambda) = a^(3/2) (l0 / A)^2 (a = Kb F / kT^2, A = Kb / kT, l0 = 1 nm: the
+#: contact's area in nm^2 and 2 pi h, taken constant, are part of loop_free_energy), free
+#: energy -kT ln(F l0^2 / (kT lambda)), extension NECK_POWER kT / F with NECK_POWER = 3/2,
+#: the power of F in the factor.
 NECK_POWER = 1.5
 #: model options: with the neck (default) or without it (the fourth session's model; its
 #: own calibration was confinement 0.580, loop_free_energy -1.54 kT)
@@ -485,7 +488,7 @@ class DomainParams:
     stretched: str = "exact"  # twist part of the stretched chain: "exact" (W1) or "moroz-nelson"
     detector: str = "superhelix"  # how a domain is detected (DETECTORS)
     segment_length: float = 0.0  # nm; > 0: the stretched part is the simulator's discrete chain
-    neck: bool = True  # eq. (D4): each domain's neck contact, weight a^(3/2)
+    neck: bool = True  # eq. (D4): each domain's neck contact, weight F l0^2 / (kT lambda)
 
     @property
     def kT(self) -> float:
@@ -601,8 +604,8 @@ def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.nd
     and each node's cell (lo, hi) of the Lp integral (coarse steps at most h_max nm)."""
     L = p.length
     lx = 2.0 * LOOP_CUT_S1[0] * lam      # excluded length per domain (planar end loop)
-    a = p.bend_modulus * p.force / p.kT**2
-    neck = NECK_POWER if p.neck else 0.0  # eq. (D4)
+    # eq. (D4): ln of F l0^2 / (kT lambda), l0 = 1 nm, per domain (0 without the neck)
+    ln_neck = math.log(p.force / (p.kT * lam)) if p.neck else 0.0
     grid, wq, glo, ghi = lp_grid(L, h_max)
     ns, lps, lnw, lfree, los, his = [0.0], [0.0], [0.0], [L], [0.0], [0.0]
     for n in range(1, MAX_DOMAINS + 1):
@@ -615,7 +618,7 @@ def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.nd
         with np.errstate(divide="ignore"):
             lw = (n * np.log(fr) - math.lgamma(n + 1) + (n - 1) * np.log(np.where(Lp > 0, Lp, 1.0))
                   - math.lgamma(n) - MEASURE_LAMBDA_POWER * n * math.log(lam)
-                  + n * neck * math.log(a) + np.log(wq[ok]))
+                  + n * ln_neck + np.log(wq[ok]))
         if n >= 2:
             lw = np.where(Lp > 0, lw, -np.inf)
         ns += [float(n)] * Lp.size
@@ -931,8 +934,9 @@ class Domains(Model):
     ``confinement`` (c, dimensionless) and ``loop_free_energy`` (kT per domain, including
     the prefactor of the neck term).  Options: ``stretched`` ("exact": eq. W1 or the
     discrete chain's table; "moroz-nelson"), ``detector`` ("superhelix", "lollipop") and
-    ``neck`` (True: eq. D4, each domain's weight times a^(3/2), a = Kb F / kT^2; False: the
-    model before it, whose own calibration was c = 0.580, loop_free_energy = -1.54 kT).
+    ``neck`` (True: eq. D4, each domain's weight times F l0^2 / (kT lambda), l0 = 1 nm;
+    False: the model before it, whose own calibration was c = 0.580, loop_free_energy =
+    -1.54 kT).
     """
 
     name = "domains"
