@@ -37,6 +37,8 @@ curves below), and prints the six summary quantities at 1-4 pN
   0 is the first version's contour rule alone ("lollipop"), 24 nm about the count with no
   contact at all from the loop and its neck (an upper bracket for the loop's shape).
 
+* ``dwall``: the same for the simulated chain (its discrete table's b = 3 nm slice rebuilt
+  with the tangents kept at theta <= DEGREES, ~1-2 min);
 * ``measure``: W_n's measure lambda^(-POWER n) instead of lambda^(-2n) (the two zero-mode
   scales, domains.MEASURE_LAMBDA_POWER): a domain free energy -kT (POWER - 2)/2 ln F more,
   with its thermodynamic partner, the extension kT (POWER - 2)/(2F) more per domain.
@@ -109,6 +111,36 @@ def use_wall(degrees: float) -> None:
              "wall": np.array(W.WALL),
              "n_theta": np.array(W.N_THETA)}
     W._table = lambda: table  # type: ignore[assignment]
+
+
+def use_discrete_wall(degrees: float) -> None:
+    """The simulated chain's stretched part with its tangents kept at theta <= DEGREES
+    instead of the forward hemisphere: the discrete table's b/A = 0.0606 slice (b = 3 nm at
+    Kb = 205, 300 K, the only one the experiments use) rebuilt with that wall (~1-2 min) and
+    put in place of every slice."""
+    from plectoneme.simulation.discrete_table import N_M, N_X, X_MAX, X_MIN
+    from plectoneme.simulation.reference import discrete_twisted_ln_lambda
+    from plectoneme.units import KB_PN_NM_PER_K
+
+    kT = KB_PN_NM_PER_K * 300.0
+    b, Kb = 3.0, 205.0
+    A = Kb / kT
+    ln_lambda, _ = discrete_twisted_ln_lambda(b, Kb, 300.0, wall_cos=math.cos(math.radians(degrees)))
+    x = np.linspace(X_MIN, X_MAX, N_X)
+    m = np.linspace(0.0, 0.9, N_M)
+    d = np.empty((x.size, m.size))
+    for i, xi in enumerate(x):
+        a = math.exp(xi)
+        F = a * kT * kT / Kb
+        l0 = ln_lambda(F, 0.0)
+        for j, mj in enumerate(m):
+            d[i, j] = -(A / b) * (ln_lambda(F, 2.0 * mj * math.sqrt(a) * kT) - l0)
+    fields = W.fields_from_delta(x, m, d)
+    old = W._discrete_table()
+    k = old["b_over_A"].size
+    table = {**old, "x": x, "m": m,
+             **{key: np.stack([v] * k) for key, v in fields.items()}}
+    W._discrete_table = lambda: table  # type: ignore[assignment]
 
 
 def use_lnlp(alpha: float, l0: float, per_lambda: bool = False) -> None:
@@ -296,7 +328,7 @@ def main(argv: list[str]) -> int:
         return 0
     # one experiment or several in a row (e.g. ``wall 100 lnlp 2 10``): each takes its
     # numbers up to the next experiment's name
-    known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure")
+    known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure", "dwall")
     if not argv or argv[0] not in known:
         print(__doc__)
         return 2
@@ -315,6 +347,8 @@ def main(argv: list[str]) -> int:
             D.DETECT_MIN_SUPERHELIX_NM = args[0]
         elif name == "measure":
             D.MEASURE_LAMBDA_POWER = args[0]
+        elif name == "dwall":
+            use_discrete_wall(args[0])
         elif name == "lnlp":
             use_lnlp(args[0], args[1] if len(args) > 1 else 10.0)
         elif name == "lnlpl":

@@ -67,3 +67,21 @@ def test_bad_input():
         discrete_twisted_wlc(-1.0, 1.0)
     with pytest.raises(ParameterError, match="bending"):
         discrete_twisted_wlc(1.0, 1.0, bending="gauss")
+
+
+def test_wall_of_the_transfer_matrix():
+    """wall_cos (an experiment's knob; default 0, the forward hemisphere): a wall further
+    back admits more configurations, all with positive weight, so the largest eigenvalue
+    grows, and more at higher torque (the admitted tangents carry writhe); at zero torque
+    and high force the backward tangents are negligible."""
+    from plectoneme.simulation.reference import discrete_twisted_ln_lambda
+
+    ll90, _ = discrete_twisted_ln_lambda(3.0, 205.0, 300.0, quadrature=60, azimuths=96)
+    ll110, _ = discrete_twisted_ln_lambda(3.0, 205.0, 300.0, quadrature=60, azimuths=96,
+                                          wall_cos=math.cos(math.radians(110.0)))
+    d_tau = [ll110(1.0, t) - ll90(1.0, t) for t in (0.0, 8.0, 14.0)]
+    assert all(d >= -1e-12 for d in d_tau)
+    assert d_tau[0] < d_tau[1] < d_tau[2]
+    assert ll110(4.0, 0.0) - ll90(4.0, 0.0) < 1e-6
+    with pytest.raises(ParameterError, match="wall_cos"):
+        discrete_twisted_ln_lambda(3.0, 205.0, 300.0, wall_cos=-1.0)

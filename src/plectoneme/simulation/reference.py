@@ -161,11 +161,15 @@ def discrete_twisted_ln_lambda(
     bending: str = "matched",
     quadrature: int = 120,
     azimuths: int = 192,
+    wall_cos: float = 0.0,
 ):  # type: ignore[no-untyped-def]
     """The transfer matrix of ``discrete_twisted_wlc`` as a function: returns
     ``(ln_lambda, kappa)``, ``ln_lambda(F, tau)`` the log of its largest eigenvalue at force
     F (pN) and torque tau (pN nm); the free energy per length is -(kT/b) ln_lambda.  The
-    kernel's geometry is built once, so many (F, tau) cost one eigenvalue each."""
+    kernel's geometry is built once, so many (F, tau) cost one eigenvalue each.
+    ``wall_cos``: the tangents are kept at cos(theta) >= wall_cos (default 0, the forward
+    hemisphere of the reference data and the domains model; other values only for
+    experiments on that definition, scripts/domains_experiments.py "dwall")."""
     from .model import matched_kappa
 
     b = check_positive("segment_length", segment_length, "nm")
@@ -175,9 +179,13 @@ def discrete_twisted_ln_lambda(
     nphi = check_int("azimuths", azimuths, 16)
     if bending not in ("matched", "cosine"):
         raise ParameterError(f"bending must be 'matched' or 'cosine', got {bending!r}")
+    xmin = float(wall_cos)
+    if not (-0.95 <= xmin <= 0.5):
+        raise ParameterError(f"wall_cos must be in [-0.95, 0.5] (the wall's angle from 60 to "
+                             f"162 degrees; Fuller's writhe fails at the south pole), got {wall_cos!r}")
     kappa = matched_kappa(kb / kT, b) if bending == "matched" else kb / (b * kT)
     x, w = np.polynomial.legendre.leggauss(nq)
-    x, w = 0.5 * (x + 1.0), 0.5 * w
+    x, w = xmin + 0.5 * (1.0 - xmin) * (x + 1.0), 0.5 * (1.0 - xmin) * w
     s = np.sqrt(1.0 - x * x)
     phi = (np.arange(nphi) + 0.5) * (2.0 * math.pi / nphi)
     X, Xp = x[:, None, None], x[None, :, None]
