@@ -8,7 +8,7 @@
     PYTHONPATH=src python scripts/domains_experiments.py family FORCE TORQUE
     PYTHONPATH=src python scripts/domains_experiments.py measure POWER
     PYTHONPATH=src python scripts/domains_experiments.py fitp [DATA_DIR]
-    PYTHONPATH=src python scripts/domains_experiments.py needed [DATA_DIR]
+    PYTHONPATH=src python scripts/domains_experiments.py needed [DATA_DIR] [--no-neck]
     PYTHONPATH=src python scripts/domains_experiments.py wall 100 lnlp 2   (several at once)
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
@@ -43,13 +43,15 @@ curves below), and prints the six summary quantities at 1-4 pN
   scales, domains.MEASURE_LAMBDA_POWER): a domain free energy -kT (POWER - 2)/2 ln F more,
   with its thermodynamic partner, the extension kT (POWER - 2)/(2F) more per domain.
 
-``fitp`` fits the power together with the two constants on the calibration sweep alone
+``fitp`` (on the model without the neck term, eq. D4, whose exponent it measures) fits the
+power together with the two constants on the calibration sweep alone
 (F = 2 pN, L = 750 nm, the calibration's objective), prints the chi^2 profile in the
 power, then the validation table of every condition in DATA_DIR (default docs/data) with
 the three fitted numbers.  ``needed`` is not a model either: for each condition of
 DATA_DIR, the loop_free_energy at which the default model buckles (P(buckled) = 1/2)
 where the simulation does, i.e. the domain free energy that condition asks for, and the
-jump and overshoot there.
+jump and overshoot there (``--no-neck``: for the model before eq. D4, with its own
+constants 0.580, -1.54 kT).
 
 ``family`` is not a recalibration: it prints the Coyne family (Purohit eqs. 8, 25; z2 = z3
 = 1, z1 = 2 m'^2 - 1) as a path from the straight chain (m' = 1) to the end loop at the
@@ -232,7 +234,7 @@ def fit_power(table: dict) -> dict:
     qe = np.maximum(table["torque_sem_pNnm"], C.FLOORS["torque"])
     pb = table["p_buckled"]
     pe = np.maximum(np.nan_to_num(table["p_buckled_sem"]), C.FLOORS["p_buckled"])
-    model = get_model("domains")
+    model = get_model("domains", neck=False)  # the power measures what the neck term answers
     prm = {"length": float(table["length_nm"][0]), "segment_length": C.SIMULATION_SEGMENT_NM}
 
     def resid(c: float, lfe: float, power: float) -> np.ndarray:
@@ -264,14 +266,20 @@ def fit_power(table: dict) -> dict:
             "correlation": (cov / np.outer(err, err)).round(2).tolist(), "profile": profile}
 
 
-def needed_costs(data: Path) -> list[str]:
-    """Per condition: the loop_free_energy that puts the default model's buckling where
-    the simulation's is."""
+#: the model before the neck term, with its own calibration (fourth session of 2026-12-16)
+NO_NECK = {"confinement": 0.580, "loop_free_energy": -1.54}
+
+
+def needed_costs(data: Path, neck: bool = True) -> list[str]:
+    """Per condition: the loop_free_energy that puts the model's buckling where the
+    simulation's is (the default model, or without the neck term with its own constants)."""
     from scipy.optimize import brentq
 
     from plectoneme.validation import find_conditions
 
-    model = get_model("domains")
+    model = get_model("domains", neck=neck)
+    base = {} if neck else {"confinement": NO_NECK["confinement"]}
+    lfe0 = D.DEFAULT_LOOP_FREE_ENERGY_KT if neck else NO_NECK["loop_free_energy"]
     out = []
     for cond in find_conditions(data):
         tb = float(cond.summary["buckling_turns"])
@@ -282,16 +290,14 @@ def needed_costs(data: Path) -> list[str]:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 return model.curve(force, grid, {
-                    "length": length, "segment_length": C.SIMULATION_SEGMENT_NM,
+                    **base, "length": length, "segment_length": C.SIMULATION_SEGMENT_NM,
                     "loop_free_energy": lfe}).transition()
 
-        lfe0 = D.DEFAULT_LOOP_FREE_ENERGY_KT
         lfe = brentq(lambda x, tb=tb: summ(x)["buckling_turns"] - tb, lfe0 - 7.0, lfe0 + 7.0,
                      xtol=1e-3)
         s = summ(lfe)
         out.append(f"  {cond.label}: buckles at {tb:.2f} turns with loop_free_energy "
-                   f"{lfe:+.2f} kT ({lfe - D.DEFAULT_LOOP_FREE_ENERGY_KT:+.2f} from the "
-                   f"calibrated {D.DEFAULT_LOOP_FREE_ENERGY_KT:g}); jump there "
+                   f"{lfe:+.2f} kT ({lfe - lfe0:+.2f} from the calibrated {lfe0:g}); jump there "
                    f"{s['jump_nm']:.1f} nm, overshoot {s['torque_overshoot_pNnm']:.2f} pN nm "
                    f"(simulation {float(cond.summary['jump_nm']):.1f}, "
                    f"{float(cond.summary['torque_overshoot_pNnm']):.2f})")
@@ -300,7 +306,9 @@ def needed_costs(data: Path) -> list[str]:
 
 def main(argv: list[str]) -> int:
     if argv and argv[0] == "needed":
-        print("\n".join(needed_costs(Path(argv[1]) if len(argv) > 1 else DOCS_DATA)))
+        rest = [a for a in argv[1:] if a != "--no-neck"]
+        print("\n".join(needed_costs(Path(rest[0]) if rest else DOCS_DATA,
+                                     neck="--no-neck" not in argv)))
         return 0
     if argv and argv[0] == "fitp":
         from plectoneme.validation import count_misses, markdown_table, validate
@@ -316,7 +324,8 @@ def main(argv: list[str]) -> int:
             print(f"  power {power:g}: chi2 {chi2:.1f} (confinement {c:.4f}, "
                   f"loop_free_energy {lfe:.3f} kT)")
         res = validate(data, domains_params={"confinement": r["confinement"],
-                                             "loop_free_energy": r["loop_free_energy"]})
+                                             "loop_free_energy": r["loop_free_energy"]},
+                       models=[("domains", "domains", {"neck": False})])
         print(markdown_table(res))
         print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
         return 0
