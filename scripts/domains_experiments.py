@@ -39,6 +39,8 @@ curves below), and prints the six summary quantities at 1-4 pN
 
 * ``dwall``: the same for the simulated chain (its discrete table's b = 3 nm slice rebuilt
   with the tangents kept at theta <= DEGREES, ~1-2 min);
+* ``geo``: instead of the neck term, each domain gives back DZ nm of extension with free
+  energy -F DZ (a force-independent offset);
 * ``measure``: W_n's measure lambda^(-POWER n) instead of lambda^(-2n) (the two zero-mode
   scales, domains.MEASURE_LAMBDA_POWER): a domain free energy -kT (POWER - 2)/2 ln F more,
   with its thermodynamic partner, the extension kT (POWER - 2)/(2F) more per domain.
@@ -143,6 +145,25 @@ def use_discrete_wall(degrees: float) -> None:
     table = {**old, "x": x, "m": m,
              **{key: np.stack([v] * k) for key, v in fields.items()}}
     W._discrete_table = lambda: table  # type: ignore[assignment]
+
+
+def use_geometric_offset(dz: float) -> None:
+    """Instead of the neck term (eq. D4): each domain gives back a fixed length dz (nm) of
+    extension, with its free energy partner -F dz (a force-independent offset, as the
+    simulation's buckled samples show at 2-4 pN; finding 7)."""
+    orig_states, orig_solve = D._states, D.solve
+
+    def states(p, lam, *args):  # type: ignore[no-untyped-def]
+        n, Lp, lnW, lfree, lo, hi = orig_states(p, lam, *args)
+        ln_neck = math.log(p.force / (p.kT * lam)) if p.neck else 0.0
+        return n, Lp, lnW - n * ln_neck + n * p.force * dz / p.kT, lfree, lo, hi
+
+    def solve(p, *args, **kw):  # type: ignore[no-untyped-def]
+        D.NECK_POWER = p.force * dz / p.kT if p.neck else D.NECK_POWER  # extension dz
+        return orig_solve(p, *args, **kw)
+
+    D._states = states  # type: ignore[assignment]
+    D.solve = solve  # type: ignore[assignment]
 
 
 def use_lnlp(alpha: float, l0: float, per_lambda: bool = False) -> None:
@@ -337,7 +358,7 @@ def main(argv: list[str]) -> int:
         return 0
     # one experiment or several in a row (e.g. ``wall 100 lnlp 2 10``): each takes its
     # numbers up to the next experiment's name
-    known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure", "dwall")
+    known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure", "dwall", "geo")
     if not argv or argv[0] not in known:
         print(__doc__)
         return 2
@@ -358,6 +379,8 @@ def main(argv: list[str]) -> int:
             D.MEASURE_LAMBDA_POWER = args[0]
         elif name == "dwall":
             use_discrete_wall(args[0])
+        elif name == "geo":
+            use_geometric_offset(args[0])
         elif name == "lnlp":
             use_lnlp(args[0], args[1] if len(args) > 1 else 10.0)
         elif name == "lnlpl":
