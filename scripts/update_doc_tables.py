@@ -153,6 +153,8 @@ rows = [("| F (pN), L (nm) | quantity | Monte Carlo | domains | marko2007 | "
 
 
 def fmt(q, v):
+    if v is None:  # not determined (NaN in the JSON): e.g. no buckling on the turns range
+        return "-"
     return f"{v:.2f}" if q in ("buckling_turns", "plateau_torque_pNnm") else f"{v:.1f}"
 
 

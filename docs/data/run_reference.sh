@@ -53,6 +53,7 @@ plectoneme simulate --force 0.5 --length 750 --turns 3 3.25 3.5 3.75 4 4.25 4.5 
 plectoneme simulate --force 3 --length 750 --turns 8 8.5 8.75 9 9.25 9.5 9.75 10 10.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 1 --no-progress --out $RUNS/F3_L750_transition_long > $RUNS/F3_L750_transition_long.log 2>&1
 plectoneme simulate --force 1 --length 1500 --turns 8.5 8.75 9 9.25 9.5 10 10.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F1_L1500_transition > $RUNS/F1_L1500_transition.log 2>&1
 plectoneme simulate --force 4 --length 750 --turns 9.75 10 10.25 10.5 10.75 11 11.25 11.5 12 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F4_L750_transition_long > $RUNS/F4_L750_transition_long.log 2>&1
-# F2_L3000 (started 23:51 UTC at the end of the fourth session, not collected in it: the
+# F2_L3000 (started 23:51 UTC at the end of the fourth session, collected in the first session of
+# 2026-12-17 (resumed from its checkpoints at 00:18): the
 # 3000-nm point of issue 11's length line; ~2 h on both cores; rerun to resume)
 plectoneme simulate --force 2 --length 3000 --turns 0 12 20 23 24 24.5 25 25.5 26 27 29 32 --steps 6000000 --equilibrate 1600000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F2_L3000 > $RUNS/F2_L3000.log 2>&1
