@@ -122,23 +122,13 @@ def use_discrete_wall(degrees: float) -> None:
     instead of the forward hemisphere: the discrete table's b/A = 0.0606 slice (b = 3 nm at
     Kb = 205, 300 K, the only one the experiments use) rebuilt with that wall (~1-2 min) and
     put in place of every slice."""
-    from plectoneme.simulation.discrete_table import N_M, N_X, X_MAX, X_MIN
-    from plectoneme.simulation.reference import discrete_twisted_ln_lambda
+    from plectoneme.simulation.discrete_table import M_MAX, N_M, N_X, X_MAX, X_MIN, slice_delta
     from plectoneme.units import KB_PN_NM_PER_K
 
-    kT = KB_PN_NM_PER_K * 300.0
-    b, Kb = 3.0, 205.0
-    A = Kb / kT
-    ln_lambda, _ = discrete_twisted_ln_lambda(b, Kb, 300.0, wall_cos=math.cos(math.radians(degrees)))
     x = np.linspace(X_MIN, X_MAX, N_X)
-    m = np.linspace(0.0, 0.9, N_M)
-    d = np.empty((x.size, m.size))
-    for i, xi in enumerate(x):
-        a = math.exp(xi)
-        F = a * kT * kT / Kb
-        l0 = ln_lambda(F, 0.0)
-        for j, mj in enumerate(m):
-            d[i, j] = -(A / b) * (ln_lambda(F, 2.0 * mj * math.sqrt(a) * kT) - l0)
+    m = np.linspace(0.0, M_MAX, N_M)
+    d = slice_delta(x, m, 3.0 * KB_PN_NM_PER_K * 300.0 / 205.0,
+                    wall_cos=math.cos(math.radians(degrees)))
     fields = W.fields_from_delta(x, m, d)
     old = W._discrete_table()
     k = old["b_over_A"].size

@@ -40,28 +40,35 @@ X_MIN, X_MAX, N_X = 0.0, math.log(400.0), 36
 M_MAX, N_M = 0.9, 46
 
 
+def slice_delta(x: np.ndarray, m: np.ndarray, b_over_A: float,
+                wall_cos: float = 0.0) -> np.ndarray:
+    """Delta(x, m) of one slice b/A on the nodes (b = 3 nm, 300 K; ``wall_cos`` the
+    transfer matrix's hemisphere, 0 for the table, other values for experiments)."""
+    kT = KB_PN_NM_PER_K * 300.0
+    b = 3.0
+    A = b / b_over_A
+    Kb = A * kT
+    ln_lambda, _ = discrete_twisted_ln_lambda(b, Kb, 300.0, wall_cos=wall_cos)
+    d = np.empty((x.size, m.size))
+    for i, xi in enumerate(x):
+        a = math.exp(xi)
+        F = a * kT * kT / Kb
+        l0 = ln_lambda(F, 0.0)
+        for j, mj in enumerate(m):
+            d[i, j] = -(A / b) * (ln_lambda(F, 2.0 * mj * math.sqrt(a) * kT) - l0)
+    return d
+
+
 def build_table(n_x: int = N_X, n_m: int = N_M, progress: bool = True) -> dict[str, np.ndarray]:
     """Delta, d Delta/dm, zeta = -(d Delta / da at fixed u) and d zeta/dm on the nodes of
     every slice (second-order differences on the node grid, as for a table of W1 built from
     eigenvalues alone), stacked along the first axis."""
     x = np.linspace(X_MIN, X_MAX, n_x)
     m = np.linspace(0.0, M_MAX, n_m)
-    kT = KB_PN_NM_PER_K * 300.0
-    b = 3.0
     fields: dict[str, list[np.ndarray]] = {"delta": [], "delta_m": [], "zeta": [], "zeta_m": []}
     t0 = time.time()
     for k, boa in enumerate(B_OVER_A):
-        A = b / boa
-        Kb = A * kT
-        ln_lambda, _ = discrete_twisted_ln_lambda(b, Kb, 300.0)
-        d = np.empty((n_x, n_m))
-        for i, xi in enumerate(x):
-            a = math.exp(xi)
-            F = a * kT * kT / Kb
-            l0 = ln_lambda(F, 0.0)
-            for j, mj in enumerate(m):
-                d[i, j] = -(A / b) * (ln_lambda(F, 2.0 * mj * math.sqrt(a) * kT) - l0)
-        for key, v in fields_from_delta(x, m, d).items():
+        for key, v in fields_from_delta(x, m, slice_delta(x, m, boa)).items():
             fields[key].append(v)
         if progress:
             print(f"slice {k + 1}/{len(B_OVER_A)} (b/A = {boa:g}) done, "
