@@ -10,7 +10,8 @@ fluctuations do not dilute the relation).  The model's detected one-domain state
 their writhe (the twist from the state torque: dLk - tau L / (2 pi Kt)) and extension.  The
 difference simulation - model at equal writhe is printed per bin, for the model without the
 neck term (its own constants, 0.580 and -1.54 kT) and with it (the default), beside the neck
-term's own extension per domain, (3/2) kT / F.  A diagnostic (docs/models.md, finding 7),
+term's own extension per domain, (3/2) kT / F; and the same offset with each chain binned
+alone, mean and standard error of the chains (the error the docs quote).  A diagnostic (docs/models.md, finding 7),
 not a fit.
 """
 
@@ -35,10 +36,11 @@ POINTS = (("F0.5_L750_transition", 0.5, 750.0, 4.0), ("F1_L750_transition", 1.0,
 NO_NECK = {"confinement": 0.580, "loop_free_energy": -1.54}
 
 
-def simulated(ladder: Path, turns: float) -> np.ndarray:
-    """(writhe, extension) per span bin of the one-domain samples at ``turns``."""
+def simulated(ladder: Path, turns: float, files: list[str] | None = None) -> np.ndarray:
+    """(writhe, extension) per span bin of the one-domain samples at ``turns`` (all the
+    ladder's chains pooled, or only the checkpoint ``files`` given)."""
     z, wr, span = [], [], []
-    for fn in sorted(glob.glob(str(ladder / "checkpoints" / "ladder_*.npz"))):
+    for fn in files if files is not None else sorted(glob.glob(str(ladder / "checkpoints" / "ladder_*.npz"))):
         with np.load(fn) as f:
             meta = json.loads(str(f["meta"]))
             every = meta["moves"]["sample_every"]
@@ -91,9 +93,18 @@ def main(argv: list[str]) -> int:
             ok = (sim[:, 0] > wr.min()) & (sim[:, 0] < wr.max())
             off = sim[ok, 1] - np.interp(sim[ok, 0], wr, z)
             kT = get_model("domains").domain_params(F, None).kT
+            # the same for each chain alone: the first five bins' mean, scatter of the chains
+            per = []
+            for fn in sorted(glob.glob(str(runs / name / "checkpoints" / "ladder_*.npz"))):
+                one = simulated(runs / name, t, [fn])
+                ok1 = (one[:, 0] > wr.min()) & (one[:, 0] < wr.max())
+                per.append(float(np.mean((one[ok1, 1] - np.interp(one[ok1, 0], wr, z))[:5])))
+            pc = np.array(per)
             print(f"  {'with' if neck else 'without'} the neck: simulation - model "
                   + " ".join(f"{x:+.1f}" for x in off[:8])
-                  + f" nm (first five: mean {off[:5].mean():+.1f}; (3/2) kT/F = {1.5 * kT / F:.1f})")
+                  + f" nm (first five: mean {off[:5].mean():+.1f}; chain by chain "
+                  f"{pc.mean():+.1f} +- {pc.std(ddof=1) / math.sqrt(pc.size):.1f}; "
+                  f"(3/2) kT/F = {1.5 * kT / F:.1f})")
     return 0
 
 
