@@ -4,6 +4,8 @@
     PYTHONPATH=src python scripts/domains_experiments.py lnlp ALPHA [L0_NM]
     PYTHONPATH=src python scripts/domains_experiments.py lnlpl ALPHA [L0_LAMBDA]
     PYTHONPATH=src python scripts/domains_experiments.py discrete [B_NM]
+    PYTHONPATH=src python scripts/domains_experiments.py dwall DEGREES
+    PYTHONPATH=src python scripts/domains_experiments.py dbarrier MODE
     PYTHONPATH=src python scripts/domains_experiments.py floor NM
     PYTHONPATH=src python scripts/domains_experiments.py family FORCE TORQUE
     PYTHONPATH=src python scripts/domains_experiments.py measure POWER
@@ -39,6 +41,11 @@ curves below), and prints the six summary quantities at 1-4 pN
 
 * ``dwall``: the same for the simulated chain (its discrete table's b = 3 nm slice rebuilt
   with the tangents kept at theta <= DEGREES, ~1-2 min);
+* ``dbarrier``: the same slice rebuilt with the wall at the top of the barrier of eq. (W1),
+  cos(theta*) = 2 m - 1, which moves with the torque (MODE 1: at every torque; MODE 0:
+  only where it lies beyond the forward hemisphere).  A negative result (docs/models.md,
+  finding 8): a wall that moves inward as the torque grows removes writhe-carrying
+  configurations, so Lk(tau) is not monotone and the torque curves break;
 * ``geo``: instead of the neck term, each domain gives back DZ nm of extension with free
   energy -F DZ (a force-independent offset);
 * ``measure``: W_n's measure lambda^(-POWER n) instead of lambda^(-2n) (the two zero-mode
@@ -130,6 +137,45 @@ def use_discrete_wall(degrees: float) -> None:
     d = slice_delta(x, m, 3.0 * KB_PN_NM_PER_K * 300.0 / 205.0,
                     wall_cos=math.cos(math.radians(degrees)))
     fields = W.fields_from_delta(x, m, d)
+    old = W._discrete_table()
+    k = old["b_over_A"].size
+    table = {**old, "x": x, "m": m,
+             **{key: np.stack([v] * k) for key, v in fields.items()}}
+    W._discrete_table = lambda: table  # type: ignore[assignment]
+
+
+def use_discrete_barrier(mode: float) -> None:
+    """The simulated chain's stretched part with a wall that moves with the torque: at the
+    top of the barrier of eq. (W1), cos(theta*) = 2 m - 1 (cos^2(theta*/2) = m), where the
+    stretched state's well ends (mode 1: everywhere; mode 0: only where that lies beyond
+    the forward hemisphere, m < 1/2, the hemisphere above).  The b = 3 nm slice rebuilt
+    (~2 min); Delta(x, m) = -(A/b)[ln Lambda_w(u) - ln Lambda_w(0)], w = wall(m) (the
+    untwisted chain is Bouchiat's, without a wall, as in the model), the
+    derivatives from the table's differences (so the wall's motion is in them)."""
+    from plectoneme.simulation.discrete_table import M_MAX, N_M, N_X, X_MAX, X_MIN
+    from plectoneme.simulation.reference import discrete_twisted_ln_lambda
+    from plectoneme.units import KB_PN_NM_PER_K
+
+    kT = KB_PN_NM_PER_K * 300.0
+    b, Kb = 3.0, 205.0
+    A = Kb / kT
+    x = np.linspace(X_MIN, X_MAX, N_X)
+    m = np.linspace(0.0, M_MAX, N_M)
+
+    def wall(mj: float) -> float:
+        c = 2.0 * mj - 1.0 if mode else min(0.0, 2.0 * mj - 1.0)
+        return float(np.clip(c, -0.95, 0.5))
+
+    d = np.empty((x.size, m.size))
+    for j, mj in enumerate(m):
+        ln_lambda = discrete_twisted_ln_lambda(b, Kb, 300.0, wall_cos=wall(mj))[0]
+        for i, xi in enumerate(x):
+            a = math.exp(xi)
+            F = a * kT * kT / Kb
+            d[i, j] = -(A / b) * (ln_lambda(F, 2.0 * mj * math.sqrt(a) * kT)
+                                  - ln_lambda(F, 0.0))
+    fields = W.fields_from_delta(x, m, d)
+    np.savez("/tmp/dbarrier_slice.npz", x=x, m=m, **fields)  # type: ignore[arg-type]
     old = W._discrete_table()
     k = old["b_over_A"].size
     table = {**old, "x": x, "m": m,
@@ -348,7 +394,8 @@ def main(argv: list[str]) -> int:
         return 0
     # one experiment or several in a row (e.g. ``wall 100 lnlp 2 10``): each takes its
     # numbers up to the next experiment's name
-    known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure", "dwall", "geo")
+    known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure", "dwall", "geo",
+             "dbarrier")
     if not argv or argv[0] not in known:
         print(__doc__)
         return 2
@@ -369,6 +416,8 @@ def main(argv: list[str]) -> int:
             D.MEASURE_LAMBDA_POWER = args[0]
         elif name == "dwall":
             use_discrete_wall(args[0])
+        elif name == "dbarrier":
+            use_discrete_barrier(args[0])
         elif name == "geo":
             use_geometric_offset(args[0])
         elif name == "lnlp":
