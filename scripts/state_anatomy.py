@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import glob
+import itertools
 import json
 import re
 import sys
@@ -74,6 +75,18 @@ def classify(directory: str, segment_length: float) -> dict:
         out["classes"][k] = {"fraction": float(sel.mean()),
                              "extension_nm": float(z[sel].mean()) if sel.any() else None,
                              "writhe_turns": float(wr[sel].mean()) if sel.any() else None}
+    # the contact-free unbuckled samples by their most backward tangent: how far the
+    # excursions go (docs/models.md, finding 8: at 0.5 pN a quarter of them pass the top
+    # of the stretched state's barrier, cos(theta*) = 2 m - 1)
+    free = (nd == 0) & (nl == 0)
+    edges = (-1.0, -0.7, -0.3, 0.0, 0.2, 0.5, 1.0)
+    out["contact_free_by_min_tz"] = []
+    for lo, hi in itertools.pairwise(edges):
+        sel = free & (tzmin > lo) & (tzmin <= hi)
+        out["contact_free_by_min_tz"].append({
+            "min_tz": [lo, hi], "fraction_of_unbuckled": float(sel.sum() / max((nd == 0).sum(), 1)),
+            "extension_nm": float(z[sel].mean()) if sel.any() else None,
+            "writhe_turns": float(wr[sel].mean()) if sel.any() else None})
     u = nd == 0
     out["unbuckled_extension_nm"] = float(z[u].mean()) if u.any() else None
     out["buckled_extension_nm"] = float(z[~u].mean()) if (~u).any() else None
@@ -125,6 +138,12 @@ def main(argv: list[str] | None = None) -> int:
         ext = "-" if v["extension_nm"] is None else f"{v['extension_nm']:.1f}"
         wr = "-" if v["writhe_turns"] is None else f"{v['writhe_turns']:.2f}"
         print(f"  simulation {k:36s} {v['fraction']:.3f}  extension {ext:>6s} nm  writhe {wr}")
+    for b in s["contact_free_by_min_tz"]:
+        ext = "-" if b["extension_nm"] is None else f"{b['extension_nm']:.1f}"
+        wr = "-" if b["writhe_turns"] is None else f"{b['writhe_turns']:.2f}"
+        print(f"  contact-free, min t_z in ({b['min_tz'][0]:+.1f}, {b['min_tz'][1]:+.1f}]: "
+              f"{b['fraction_of_unbuckled']:.3f} of the unbuckled, extension {ext:>6s} nm, "
+              f"writhe {wr}")
     for k, v in res["domains_model"].items():
         ext = "-" if v["extension_nm"] is None else f"{v['extension_nm']:.1f}"
         print(f"  domains    {k:36s} {v['fraction']:.3f}  extension {ext:>6s} nm")

@@ -95,13 +95,52 @@ def test_superhelix_is_a_minimum_and_envelope():
 
 
 @pytest.mark.parametrize("F", [1.0, 2.0, 4.0])
-def test_zero_turns_is_the_worm_like_chain(model, F):
-    """No domains at dLk = 0; extension = Bouchiat WLC + the clamped ends' kT/(2F)."""
+def test_zero_turns_is_the_worm_like_chain(F):
+    """No domains at dLk = 0; extension = Bouchiat WLC + the clamped ends' kT/(2F) + the
+    fixed-dLk term of eq. (D2b), -(kT/2) d ln chi0 / dF: in closed form for the
+    Moroz-Nelson stretched part, chi0 = dLk/dtau at tau = 0 = L/(2 pi Kt) + L kT/(8 pi Kb S0)
+    - kT/(8 pi S0^2), S0^2 = Kb F - kT^2/32 (from its w_s and w_end).  Fixing dLk = 0 removes
+    the twisted chain's writhe fluctuations, whose share falls with F: the chain is longer
+    than at tau = 0 (by 0.14 nm at 1 pN)."""
+    model = get_model("domains", stretched="moroz-nelson")
     r = model.solve(F, [0.0])
     assert r["p_buckled"][0] < 1e-6
     z, _ = D.wlc_extension(F, KB / KT, KT)
-    assert r["extension_nm"][0] == pytest.approx(750.0 * z + 0.5 * KT / F, rel=1e-6)
+    L, Kt = 750.0, 431.0
+
+    def ln_chi0(f):
+        x0 = KB * f - KT * KT / 32.0
+        return math.log(L / (2 * math.pi * Kt) + L * KT / (8 * math.pi * KB * math.sqrt(x0))
+                        - KT / (8 * math.pi * x0))
+
+    h = 1e-4 * F
+    fluct = -0.5 * KT * (ln_chi0(F + h) - ln_chi0(F - h)) / (2 * h)
+    assert fluct > 0.01  # the term is there (0.018 nm at 4 pN, 0.14 nm at 1 pN)
+    assert r["extension_nm"][0] == pytest.approx(L * z + 0.5 * KT / F + fluct, rel=1e-6)
     assert r["torque_pNnm"][0] == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("F, L, turns", [(0.5, 750.0, [0.0, 2.0, 3.0, 3.75]),
+                                         (1.0, 750.0, [0.0, 4.0, 5.25, 8.0]),
+                                         (2.0, 750.0, [0.0, 6.0, 7.25, 12.0]),
+                                         (2.0, 1500.0, [0.0, 13.0, 16.0])])
+def test_extension_is_minus_force_derivative_of_free_energy(F, L, turns):
+    """ext = -dG/dF at fixed dLk (central differences), state by state summed: the clamped
+    ends' kT/(2F) with its free energy, the Gaussian term of (D2) with its partner (D2b).
+    At dLk = 0 exact to 1e-3 nm; elsewhere to 0.8 nm (0.15%): the rest is the stretched
+    table's own Maxwell error (its tabulated extension is not exactly -d/dF of its
+    interpolated free energy; docs/models.md).  Before (D2b) and g_end0 the difference was
+    +0.6 to +4.7 nm at these points."""
+    m = get_model("domains")
+    t = np.array(turns)
+    prm = {"length": L, "segment_length": 3.0}
+    h = 1e-3 * F
+    gp = D.solve(m.domain_params(F + h, prm), t, states=False)["free_energy"]
+    gm = D.solve(m.domain_params(F - h, prm), t, states=False)["free_energy"]
+    ext = D.solve(m.domain_params(F, prm), t, states=False)["extension_nm"]
+    diff = ext + (gp - gm) / (2 * h)
+    assert abs(diff[0]) < 1e-3
+    assert np.max(np.abs(diff)) < 0.8
 
 
 def test_high_force_limit(model):
@@ -374,9 +413,11 @@ def test_neck_option():
         get_model("domains", neck="yes")
     # neck=False with its own calibration (confinement 0.580, loop_free_energy -1.54 kT) is
     # the model before eq. (D4): its 2 pN, 750 nm summaries as docs/models.md gave them in
-    # the fourth session of 2026-12-16 (fine grid: buckling 7.19 turns, jump 53.3 nm)
+    # the fourth session of 2026-12-16 (fine grid: buckling 7.19 turns, jump 53.3 nm; the
+    # fixed-dLk extension term (D2b) of the second session of 2026-12-18 moved the jump to
+    # 54.1 nm, the buckling turns by < 0.005)
     s = get_model("domains", neck=False).curve(
         2.0, np.arange(0.0, 22.0, 0.05),
         {"segment_length": 3.0, "confinement": 0.580, "loop_free_energy": -1.54}).transition()
     assert s["buckling_turns"] == pytest.approx(7.19, abs=0.01)
-    assert s["jump_nm"] == pytest.approx(53.3, abs=0.1)
+    assert s["jump_nm"] == pytest.approx(54.1, abs=0.1)

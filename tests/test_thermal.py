@@ -230,7 +230,11 @@ def test_shipped_geometry_tables_equal_a_fresh_build():
         fresh = thermal.build_geometry_nodes(closure)
         assert set(shipped) == set(fresh)
         for k in fresh:
-            np.testing.assert_allclose(shipped[k], fresh[k], rtol=1e-12, atol=0, err_msg=k)
+            # 1e-7, not 1e-12: the rows come from root finding and quadrature, whose last
+            # digits follow the numpy/scipy build (4.7e-9 seen with numpy 2.4.6 and scipy
+            # 1.17.1 against the build the tables were written with); a stale table after a
+            # change of the physics differs by far more
+            np.testing.assert_allclose(shipped[k], fresh[k], rtol=1e-7, atol=0, err_msg=k)
         a = thermal.GeometryTable(closure)
         b = thermal.GeometryTable(closure, shipped=False)
         x = np.linspace(a.x_min, a.x_max, 37)

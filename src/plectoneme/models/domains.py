@@ -56,7 +56,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Any
 
@@ -89,7 +89,7 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
 
 #: calibrated effective constants (docs/models.md, "domains: calibration")
 DEFAULT_CONFINEMENT = 0.562
-DEFAULT_LOOP_FREE_ENERGY_KT = -4.44
+DEFAULT_LOOP_FREE_ENERGY_KT = -4.455
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
@@ -98,6 +98,8 @@ STRETCHED = ("exact", "moroz-nelson")
 #: largest torque of the tables, as a fraction of the Moroz-Nelson limit 2 S(0)
 TAU_MAX_FRACTION = 0.95
 N_TAU = 180
+#: relative force step of the tables' force derivatives at fixed torque (_prepared)
+FORCE_EPS = 1e-5
 N_LP = 40
 MAX_DOMAINS = 12
 #: states whose probability stays below this at every point are dropped after Z is summed
@@ -196,15 +198,25 @@ def wlc_free_energy(force: float, persistence_nm: float, kT: float) -> float:
 # ----------------------------------------------------------------------------------------
 
 
-#: number of torque nodes at which the superhelix is minimised (cubic Hermite in between)
-N_SUPERHELIX = 40
+#: torque step (in kT, i.e. pN nm / kT) of the nodes at which the superhelix is minimised
+#: (cubic Hermite in between; interpolation error < 7e-5 pN at 2 pN, 750 nm).  The nodes
+#: are multiples of this step, the same at every force: with N nodes spread over
+#: [0, tau_max(F)] (40 before the second session of 2026-12-18) they moved with the force,
+#: and the interpolation error's force derivative put up to 0.4 nm into ext - (-dG/dF)
+SUPERHELIX_STEP_KT = 0.1
+
+
+def superhelix_spline(tau_max: float, Kb: float, kT: float, d: float, c: float):  # type: ignore[no-untyped-def]
+    """Cubic Hermite interpolant of f_p(tau) on [0, >= tau_max] with slope -2 pi w_p (exact
+    envelope derivative), plus linear interpolants of the radius and the pitch angle; the
+    nodes are k SUPERHELIX_STEP_KT kT, k = 0..ceil(tau_max / step), independent of F."""
+    step = SUPERHELIX_STEP_KT * kT
+    return _superhelix_nodes(max(math.ceil(tau_max / step), 3) + 1, step, Kb, kT, d, c)
 
 
 @lru_cache(maxsize=256)
-def superhelix_spline(tau_max: float, Kb: float, kT: float, d: float, c: float):  # type: ignore[no-untyped-def]
-    """Cubic Hermite interpolant of f_p(tau) on [0, tau_max] with slope -2 pi w_p (exact
-    envelope derivative), plus linear interpolants of the radius and the pitch angle."""
-    nodes = np.linspace(0.0, tau_max, N_SUPERHELIX)
+def _superhelix_nodes(count: int, step: float, Kb: float, kT: float, d: float, c: float):  # type: ignore[no-untyped-def]
+    nodes = step * np.arange(count)
     f, w, r, al = superhelix(nodes, Kb, kT, d, c)
     return CubicHermite(nodes, f, -TWO_PI * w), nodes, r, al
 
@@ -252,6 +264,17 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
     dx = x[1] - x[0]
     shift = np.where(den > 0, 0.5 * (f0 - f2) / np.where(den > 0, den, 1.0), 0.0)
     xs = x[k] + np.clip(shift, -1.0, 1.0) * dx
+    # then Newton steps on d f / d ln(gap) from central differences of step h (the same h
+    # at every tau, so the minimum found is a smooth function of tau; the grid's one
+    # parabolic step left a non-smooth error of ~1e-4 pN in f_p, which the Gaussian term's
+    # derivatives in tau turned into +-1 nm of noise in the state extensions)
+    h = 1e-3
+    for _ in range(6):
+        fs = [energy(rr, best_alpha(rr, tau), gg, tau) for gg in
+              (np.exp(xs - h), np.exp(xs), np.exp(xs + h)) for rr in ((gg + diameter) / 2.0,)]
+        den = fs[0] - 2.0 * fs[1] + fs[2]
+        step = np.where(den > 0, 0.5 * (fs[0] - fs[2]) / np.where(den > 0, den, 1.0), 0.0)
+        xs = np.clip(xs + np.clip(step * h, -dx, dx), x[0], x[-1])
     g_best = np.exp(xs)
     r_best = (g_best + diameter) / 2.0
     a_best = best_alpha(r_best, tau)
@@ -495,10 +518,12 @@ class DomainParams:
         return KB_PN_NM_PER_K * self.temperature
 
 
-def tables(p: DomainParams) -> dict[str, Any]:
+def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, Any]:
     """The coefficients A, B, C of eq. (D1), their linking numbers a, b, c and extensions.
 
     a = -A'/2pi, b = -B'/2pi, c = -C'/2pi (turns, turns/nm, turns); aF = -dA/dF etc. (nm).
+    On N_TAU torques up to the stretched state's limit, or on ``tau_nodes`` (pN nm, uniform
+    from 0, within that limit: for the force derivatives at fixed torques in _prepared).
     """
     F, L, Kb, Kt, kT = p.force, p.length, p.bend_modulus, p.twist_modulus, p.kT
     Apers = Kb / kT
@@ -510,7 +535,11 @@ def tables(p: DomainParams) -> dict[str, Any]:
     if p.stretched == "exact":
         # beyond it the ground state of W1 leaves its well (twisted_wlc.max_torque)
         tau_max = min(tau_max, max_torque(F, Kb, kT))
-    tau = np.linspace(0.0, tau_max, N_TAU)
+    if tau_nodes is None:
+        tau = np.linspace(0.0, tau_max, N_TAU)
+    else:
+        tau = np.asarray(tau_nodes, float)
+        tau_max = float(tau[-1])
     S = np.sqrt(X0 - tau * tau / 4.0)
     g, dz_dF = 0.0, 0.0
     z, dz_dF = wlc_extension(F, Apers, kT)
@@ -532,6 +561,9 @@ def tables(p: DomainParams) -> dict[str, Any]:
     w_end = -(kT * tau / 4.0) / (S * S) / TWO_PI     # -(1/2pi) d g_end / dtau
     z_end = 0.5 * kT * Kb * (1.0 / (S * S) - 1.0 / X0)   # extension relative to the tau = 0 ends
     z_end0 = 0.5 * kT / F                            # the ends' extension gain at tau = 0
+    # its free-energy partner (-d g_end0 / dF = z_end0; a constant in tau, so it moves G
+    # only: before, G lacked it and ext - (-dG/dF) was kT/2F, 1 nm at 2 pN)
+    g_end0 = -0.5 * kT * math.log(Kb * F / (kT * kT))
     spl, nodes, r_nodes, a_nodes = superhelix_spline(float(tau_max), Kb, kT, p.diameter,
                                                       p.confinement)
     f_p = spl(tau)
@@ -540,7 +572,7 @@ def tables(p: DomainParams) -> dict[str, Any]:
     a_p = np.interp(tau, nodes, a_nodes)
     loop = coyne_loop(tau, F, Kb)
     ell = loop["length"]
-    A = -L * tau**2 / (2.0 * Kt) + L * f_s + g_end
+    A = -L * tau**2 / (2.0 * Kt) + L * f_s + g_end + g_end0
     a = tau * L / (TWO_PI * Kt) + L * w_s + w_end
     aF = L * zeta_s + z_end + z_end0
     B = f_p - f_s
@@ -668,6 +700,17 @@ def _prepared(p: DomainParams) -> tuple[float, dict[str, Any], tuple[np.ndarray,
     # dLk/dtau of the three coefficients, for the Gaussian term of eq. (D2)
     for k in ("a", "b", "c"):
         T["d" + k] = np.gradient(T[k], dtau)
+    # the Gaussian term's force derivative at fixed dLk (eq. D2b) needs dLk/dF and
+    # d(dLk/dtau)/dF at fixed tau: by a forward difference of the tables at F (1 + FORCE_EPS)
+    # on the same torque nodes, so that they are the derivatives of the very a, b, c and
+    # da, db, dc that (D2) uses (through the Maxwell relation, as (1/2 pi) d ext/dtau and
+    # its tau derivative, the second difference in tau of the tabulated extensions grew
+    # like 1 / dtau^2 where the stretched table is only C1, by 2-11 nm at 2 pN)
+    eps = FORCE_EPS * p.force
+    Tp = tables(replace(p, force=p.force + eps), T["tau"])
+    for k in ("a", "b", "c"):
+        T[k + "_F"] = (Tp[k] - T[k]) / eps
+        T["d" + k + "_F"] = (np.gradient(Tp[k], dtau) - T["d" + k]) / eps
     for arr in (*T.values(), *st, Lk, Fnode):
         if isinstance(arr, np.ndarray):
             arr.flags.writeable = False
@@ -784,9 +827,11 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         dlnd1 = np.where(pos, dshape * (d1b - d1a) / np.where(pos, d1, 1.0), 0.0) \
             / np.where(rising, dLk, np.inf)
         d1 = np.where(inside, np.maximum(d1, 1e-12), 1.0)
+        # d ln(dLk/dtau) / dtau of the same interpolant, for the extension's term of (D2b)
+        dlnchi = np.where(inside, dshape * (d1b - d1a) / dtau / d1, 0.0)
         G = Fs + TWO_PI * ts * target[None, :] + 0.5 * kT * np.log(d1)
         lw = np.where(inside, lnW[lo:hi, None] - G / kT, -np.inf)
-        return jj, frac, inside, ts, dlnd1, lw
+        return jj, frac, inside, ts, dlnd1, d1, dlnchi, lw
 
     # the states are ordered by n; blocks of n beyond the weight's peak fall off
     # geometrically (each further domain pays its end loop), so the blocks are taken in
@@ -818,7 +863,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         # the blocks the geometric fall-off needs to get below PRUNE, and one to check
         take = (max(math.ceil((ln_prune - b1) / (b1 - b2)), 0) + 2
                 if math.isfinite(b1) and math.isfinite(b2) and b1 < b2 else 1)
-    jj, frac, inside, ts, dlnd1, lw = (np.concatenate(v) for v in zip(*groups))
+    jj, frac, inside, ts, dlnd1, chi, dlnchi, lw = (np.concatenate(v) for v in zip(*groups))
     rows_used = lw.shape[0]
     n, Lp = n_all[:rows_used], Lp_all[:rows_used]
     lfree, cell_lo, cell_hi = lfree[:rows_used], cell_lo[:rows_used], cell_hi[:rows_used]
@@ -846,7 +891,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     # drop the states with negligible weight at every point (P < PRUNE; lost mass < R PRUNE)
     keep = P.max(axis=1) > PRUNE
     P, frac, jj, inside, ts = P[keep], frac[keep], jj[keep], inside[keep], ts[keep]
-    dlnd1 = dlnd1[keep]
+    dlnd1, chi, dlnchi = dlnd1[keep], chi[keep], dlnchi[keep]
     n, Lp, lfree, cell_lo, cell_hi = n[keep], Lp[keep], lfree[keep], cell_lo[keep], cell_hi[keep]
     nn, LL = n[:, None], Lp[:, None]
     # state torque (1/2pi) dG/dLk: tau* + (kT/4 pi) d ln(dLk/dtau)/dLk, i.e.
@@ -858,6 +903,12 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
              + kT * nn * ((0.5 * MEASURE_LAMBDA_POWER + (NECK_POWER if p.neck else 0.0)) / F
                           + (nn + 1) * LOOP_CUT_S1[0] * lam
                           / (F * np.maximum(lfree[:, None], 1e-9))))
+    # eq. (D2b): the Gaussian term's partner, -(kT/2) d ln chi / dF at fixed dLk,
+    # chi = dLk/dtau at tau*: d tau*/dF = -Lk_F / chi, so
+    # -(kT/2) [chi_F - chi' Lk_F / chi] / chi (Lk_F, chi_F at fixed tau: _prepared)
+    lk_F = lin(T["a_F"], T["b_F"], T["c_F"])
+    chi_F = lin(T["da_F"], T["db_F"], T["dc_F"])
+    ext_s = ext_s - 0.5 * kT * (chi_F / chi - dlnchi * lk_F / chi)
     ext_s = np.where(inside, ext_s, 0.0)
     ls = p.length - LL - nn * ell_s
     var_in = kT * np.maximum(ls, 0.0) * lin(T["dzeta_dF"])
