@@ -95,51 +95,49 @@ Path(p).write_text(s)
 print(fine_main[-900:])
 print(sens)
 print(grid_main[-1200:])
-# simulation.md 4.8 from collect.py (needs the raw sweep directories; skipped without them,
-# e.g. on a machine where only docs/data is left: those tables depend on the runs alone)
-if not Path(RUNS).is_dir():
-    print(f"{RUNS}: no run directories here; docs/simulation.md 4.8 left as it is")
-    out = None
-else:
-    out = subprocess.run(
-        [sys.executable, "docs/data/collect.py", RUNS],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=True,
-    ).stdout
-    lines = out.splitlines()
-    cond = [l for l in lines if re.match(r"^F[\d.]+_L\d+: ", l)]
+# simulation.md 4.8 from collect.py; --base docs/data: conditions and ladders whose raw
+# sweep directories are not in RUNS (a new machine keeps docs/data only) come from the
+# tables, so a new ladder in RUNS merges onto them (re-collecting from the tables alone
+# reproduces them byte for byte)
+out = subprocess.run(
+    [sys.executable, "docs/data/collect.py", RUNS, "--base", "docs/data"],
+    capture_output=True,
+    text=True,
+    env=env,
+    check=True,
+).stdout
+lines = out.splitlines()
+cond = [l for l in lines if re.match(r"^F[\d.]+_L\d+: ", l)]
 
 
-    def table_from(lines, header):
-        """The Markdown table of ``lines`` that starts with the line beginning ``header``."""
-        start = next(i for i, line in enumerate(lines) if line.startswith(header))
-        out = []
-        for line in lines[start:]:
-            if not line.startswith("|"):
-                break
-            out.append(line)
-        return out
+def table_from(lines, header):
+    """The Markdown table of ``lines`` that starts with the line beginning ``header``."""
+    start = next(i for i, line in enumerate(lines) if line.startswith(header))
+    out = []
+    for line in lines[start:]:
+        if not line.startswith("|"):
+            break
+        out.append(line)
+    return out
 
 
-    tab1 = table_from(lines, "| condition | ext0")
-    tab2 = table_from(lines, "| condition | points")
-    p = "docs/simulation.md"
-    s = Path(p).read_text()
-    a = s.index("| condition | ext0 (nm) | buckling (turns) |")
-    b = s.index("\n\n", a)
-    s = s[:a] + "\n".join(tab1) + s[b:]
-    a = s.index("Per condition (which ladders, errors above 3 nm, flags):\n\n") + len(
-        "Per condition (which ladders, errors above 3 nm, flags):\n\n"
-    )
-    b = s.index("\n\n", a)
-    s = s[:a] + "\n".join("* " + c for c in cond) + s[b:]
-    a = s.index("| condition | points | n |")
-    b = s.index("\n\n", a)
-    s = s[:a] + "\n".join(tab2) + s[b:]
-    Path(p).write_text(s)
-    print("\n".join(tab1))
+tab1 = table_from(lines, "| condition | ext0")
+tab2 = table_from(lines, "| condition | points")
+p = "docs/simulation.md"
+s = Path(p).read_text()
+a = s.index("| condition | ext0 (nm) | buckling (turns) |")
+b = s.index("\n\n", a)
+s = s[:a] + "\n".join(tab1) + s[b:]
+a = s.index("Per condition (which ladders, errors above 3 nm, flags):\n\n") + len(
+    "Per condition (which ladders, errors above 3 nm, flags):\n\n"
+)
+b = s.index("\n\n", a)
+s = s[:a] + "\n".join("* " + c for c in cond) + s[b:]
+a = s.index("| condition | points | n |")
+b = s.index("\n\n", a)
+s = s[:a] + "\n".join(tab2) + s[b:]
+Path(p).write_text(s)
+print("\n".join(tab1))
 
 
 # README: the side-by-side table (all conditions; buckling, jump, slope, plateau)

@@ -166,3 +166,41 @@ def test_collect_merges_ladders_in_their_order(tmp_path):
     got = {float(p["turns"]): p["ladder"] for p in points}
     assert got == {10.0: "F4_L750_transition_long", 10.5: "F4_L750_transition",
                    11.0: "F4_L750_plateau", 12.0: "F4_L750_plateau", 13.0: "F4_L750_plateau"}
+
+
+def test_collect_merges_a_new_ladder_onto_the_tables(tmp_path):
+    # docs/data/collect.py --base: the raw sweep directories of docs/data are not kept on a
+    # new machine; the tables' own ladders (each row names its ladder) take part in the
+    # merge, a new ladder in the runs directory wins the turns it shares with them, and a
+    # ladder present in both comes from the runs directory
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location("collect", root / "docs" / "data" / "collect.py")
+    assert spec is not None and spec.loader is not None
+    col = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(col)
+    base = tmp_path / "data"
+    base.mkdir()
+    (base / "F2_L3000_points.csv").write_text(
+        "turns,extension_nm,ladder\n20,2500,F2_L3000\n24,2400,F2_L3000\n25,2300,F2_L3000\n"
+        "30,2000,F2_L3000\n")
+    (base / "F2_L3000_histograms.csv").write_text(
+        "turns,extension_left_nm,extension_right_nm,count\n24,2390,2410,7\n30,1990,2010,5\n")
+    new = tmp_path / "runs" / "F2_L3000_transition"
+    new.mkdir(parents=True)
+    (new / "results.csv").write_text("turns,extension_nm\n24,2401\n24.5,2350\n25,2302\n")
+    points, hists = col.merge_condition([new], base, "F2_L3000")
+    got = {float(p["turns"]): (p["ladder"], p["extension_nm"]) for p in points}
+    assert got == {20.0: ("F2_L3000", "2500"), 24.0: ("F2_L3000_transition", "2401"),
+                   24.5: ("F2_L3000_transition", "2350"), 25.0: ("F2_L3000_transition", "2302"),
+                   30.0: ("F2_L3000", "2000")}
+    assert hists[30.0] == ["30,1990,2010,5"]
+    assert 24.0 not in hists  # the new ladder's point has no histogram file here
+    # the same ladder in the runs directory replaces the tables' rows of it entirely
+    main = tmp_path / "runs" / "F2_L3000"
+    main.mkdir()
+    (main / "results.csv").write_text("turns,extension_nm\n20,2499\n")
+    points, _ = col.merge_condition([main, new], base, "F2_L3000")
+    assert {float(p["turns"]) for p in points} == {20.0, 24.0, 24.5, 25.0}

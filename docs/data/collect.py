@@ -1,6 +1,10 @@
 """Copy the reference runs' tables into docs/data and print the reference table.
 
-    python docs/data/collect.py [RUNS_DIR]      (default /work/runs)
+    python docs/data/collect.py [RUNS_DIR] [--base docs/data]      (default /work/runs)
+
+``--base DIR``: conditions and ladders whose sweep directories are not in RUNS_DIR are
+taken from DIR's tables as an earlier run of this script wrote them (a new machine has
+docs/data but not the raw runs), so a new ladder merges onto them.
 
 For every finished sweep directory RUNS_DIR/F{F}_L{L} (see run_reference.sh) it writes
 
@@ -85,19 +89,53 @@ def _hist_rows(d: Path) -> dict[float, list[str]]:
 LADDER_ORDER = {"": 0, "transition": 1, "transition_long": 2, "plateau": 3}
 
 
-def merge_condition(dirs: list[Path]) -> tuple[list[dict], dict[float, list[str]]]:
+def _ladder_key(name: str) -> tuple[int, str]:
+    return (LADDER_ORDER.get("_".join(name.split("_")[2:]), len(LADDER_ORDER)), name)
+
+
+def base_ladders(base: Path, name: str) -> dict[str, tuple[list[dict], dict[float, list[str]]]]:
+    """The ladders of condition ``name`` as an earlier collect.py left them in ``base``
+    (its ``{name}_points.csv``, each row with its ladder, and ``{name}_histograms.csv``):
+    for conditions whose raw sweep directories are gone (a new machine keeps docs/data
+    only), so that a new ladder can be merged onto them.  Only the points that won the
+    earlier merge are there, each histogram with its point."""
+    pts = base / f"{name}_points.csv"
+    if not pts.exists():
+        return {}
+    out: dict[str, tuple[list[dict], dict[float, list[str]]]] = {}
+    for r in read_csv(pts):
+        out.setdefault(r["ladder"], ([], {}))[0].append(r)
+    hfile = base / f"{name}_histograms.csv"
+    if hfile.exists():
+        owner = {_f(r["turns"]): lad for lad, (rows, _) in out.items() for r in rows}
+        for r in read_csv(hfile):
+            t = _f(r["turns"])
+            if t in owner:
+                out[owner[t]][1].setdefault(t, []).append(
+                    f"{t:g},{r['extension_left_nm']},{r['extension_right_nm']},{r['count']}")
+    return out
+
+
+def merge_condition(dirs: list[Path], base: Path | None = None, name: str = ""
+                    ) -> tuple[list[dict], dict[float, list[str]]]:
     """One condition's points (sorted by turns) and histogram rows from its ladders: the
     main ladder first, then the supplementary ones in LADDER_ORDER, a later ladder's point
-    replacing an earlier one's at the same turns."""
-    def key(d: Path) -> tuple[int, str]:
-        return (LADDER_ORDER.get("_".join(d.name.split("_")[2:]), len(LADDER_ORDER)), d.name)
-
+    replacing an earlier one's at the same turns.  With ``base``, the ladders of that
+    directory's tables (``base_ladders``) whose sweep directory is not among ``dirs`` take
+    part too, in the same order."""
+    parts = [(d.name, _points_of(d), _hist_rows(d)) for d in dirs]
+    if base is not None:
+        present = {d.name for d in dirs}
+        parts += [(lad, rows, h) for lad, (rows, h) in base_ladders(base, name).items()
+                  if lad not in present]
     merged: dict[float, dict] = {}
-    hists: dict[float, list[str]] = {}
-    for d in sorted(dirs, key=key):
-        for r in _points_of(d):
+    for _, rows, _h in sorted(parts, key=lambda q: _ladder_key(q[0])):
+        for r in rows:
             merged[_f(r["turns"])] = r
-        hists.update(_hist_rows(d))
+    # each point's histogram from the ladder whose point won (none if it has none)
+    of_ladder = {name: h for name, _, h in parts}
+    hists = {t: of_ladder[r["ladder"]][t] for t, r in merged.items()
+             if t in of_ladder.get(r["ladder"], {})}
     return [merged[t] for t in sorted(merged)], hists
 
 
@@ -125,7 +163,13 @@ def main(argv: list[str]) -> int:
     post-buckling turns it shares with a transition ladder), applied in that order: a later
     ladder's points take precedence at the turns it shares with an earlier one), write the
     tables and print the reference table."""
-    runs = Path(argv[1]) if len(argv) > 1 else Path("/work/runs")
+    args = list(argv[1:])
+    base = None
+    if "--base" in args:
+        i = args.index("--base")
+        base = Path(args[i + 1])
+        del args[i:i + 2]
+    runs = Path(args[0]) if args else Path("/work/runs")
     table = ["| condition | " + " | ".join(q[1] for q in QUANT) + " | mean domains (plateau) |",
              "|---|" + "---|" * (len(QUANT) + 1)]
     chis = []
@@ -133,8 +177,11 @@ def main(argv: list[str]) -> int:
     for d in sorted(runs.glob("F*_L*")):
         if d.is_dir() and (d / "summary.csv").exists():
             conditions.setdefault("_".join(d.name.split("_")[:2]), []).append(d)
+    if base is not None:  # the conditions kept in base only, re-merged from their tables
+        for f in sorted(base.glob("F*_L*_points.csv")):
+            conditions.setdefault(f.name.replace("_points.csv", ""), [])
     for name, dirs in sorted(conditions.items()):
-        points, hists = merge_condition(dirs)
+        points, hists = merge_condition(dirs, base, name)
         cols = list(points[0].keys())
         with (HERE / f"{name}_points.csv").open("w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=cols, lineterminator="\n")
@@ -170,7 +217,8 @@ def main(argv: list[str]) -> int:
                    or r.get("starts_agree") == "False"]
         worst = max((_f(r["extension_sem_nm"]) for r in points), default=math.nan)
         over = [r["turns"] for r in points if _f(r["extension_sem_nm"]) > 3.0]
-        print(f"{name}: {len(points)} points from {', '.join(d.name for d in dirs)}; largest "
+        ladders = sorted({d.name for d in dirs} | {r["ladder"] for r in points}, key=_ladder_key)
+        print(f"{name}: {len(points)} points from {', '.join(ladders)}; largest "
               f"extension error {worst:.2f} nm; error > 3 nm at turns {over}; flagged (chains "
               f"or starts disagree) at turns {flagged}")
     print()

@@ -57,7 +57,10 @@ plectoneme simulate --force 4 --length 750 --turns 9.75 10 10.25 10.5 10.75 11 1
 # 2026-12-17 (resumed from its checkpoints at 00:18): the
 # 3000-nm point of issue 11's length line; ~2 h on both cores; rerun to resume)
 plectoneme simulate --force 2 --length 3000 --turns 0 12 20 23 24 24.5 25 25.5 26 27 29 32 --steps 6000000 --equilibrate 1600000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F2_L3000 > $RUNS/F2_L3000.log 2>&1
-# F2_L3000_transition (started at the end of the first session of 2026-12-17, 02:13 UTC, for a
-# later session to resume and collect: the 3000-nm transition 4x longer, as the 375-1500 nm
-# ones; about 7 h on both cores; rerun the same command to resume from its checkpoints)
-plectoneme simulate --force 2 --length 3000 --turns 23 23.5 24 24.25 24.5 24.75 25 25.25 25.5 26 26.5 27 --steps 24000000 --equilibrate 4000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F2_L3000_transition > $RUNS/F2_L3000_transition.log 2>&1
+# F2_L3000_transition: planned at the end of the first session of 2026-12-17 as 12 points
+# 23-27 turns, 2.4e7 + 4e6 moves (4x longer, ~7 h on both cores); its machine was shut down
+# with the checkpoints and the raw runs of every condition (docs/data keeps their tables).
+# Run instead in the second session of 2026-12-18 (12:35 UTC on, ~2 h on both cores), 5
+# points across the transition at 2x the main ladder's moves; collect.py --base docs/data
+# merges it onto the main ladder's rows of the tables:
+plectoneme simulate --force 2 --length 3000 --turns 24 24.5 25 25.5 26 --steps 12000000 --equilibrate 3000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F2_L3000_transition > $RUNS/F2_L3000_transition.log 2>&1
