@@ -178,21 +178,27 @@ def _table() -> dict[str, np.ndarray]:
     return t
 
 
-def _lagrange_rows(field: np.ndarray, x: np.ndarray, x0: float) -> tuple[np.ndarray, np.ndarray]:
-    """Cubic (4-point) Lagrange interpolation of the table's rows at x0, and d/dx."""
+def _lagrange_weights(x: np.ndarray, x0: float) -> tuple[int, np.ndarray, np.ndarray]:
+    """Cubic (4-point) Lagrange weights at x0 on the uniform nodes x: the first node k of
+    the stencil, the weights and the weights of d/dx."""
     h = x[1] - x[0]
     k = int(np.clip(math.floor((x0 - x[0]) / h) - 1, 0, x.size - 4))
     s = (x0 - x[k]) / h                     # nodes at s = 0, 1, 2, 3
-    nodes = np.arange(4.0)
     wts = np.empty(4)
     dwts = np.empty(4)
     for i in range(4):
         others = [j for j in range(4) if j != i]
-        den = np.prod([nodes[i] - nodes[j] for j in others])
-        wts[i] = np.prod([s - nodes[j] for j in others]) / den
-        dwts[i] = sum(np.prod([s - nodes[j] for j in others if j != q]) for q in others) / den
+        den = math.prod(i - j for j in others)
+        wts[i] = math.prod(s - j for j in others) / den
+        dwts[i] = sum(math.prod(s - j for j in others if j != q) for q in others) / den
+    return k, wts, dwts / h
+
+
+def _lagrange_rows(field: np.ndarray, x: np.ndarray, x0: float) -> tuple[np.ndarray, np.ndarray]:
+    """Cubic (4-point) Lagrange interpolation of the table's rows at x0, and d/dx."""
+    k, wts, dwts = _lagrange_weights(x, x0)
     rows = field[k:k + 4]
-    return wts @ rows, (dwts @ rows) / h
+    return wts @ rows, dwts @ rows
 
 
 def max_torque(force: float, Kb: float, kT: float) -> float:
@@ -277,10 +283,12 @@ def _twist_from(t: dict[str, np.ndarray], force: float, tau: np.ndarray, Kb: flo
         raise ParameterError(f"torque {float(np.max(np.abs(tau))):.3g} pN nm exceeds the "
                              f"stretched-chain table (m = tau / (2 sqrt(Kb F)) <= {m_max:g})")
     x0 = math.log(a)
-    d_row, _ = _lagrange_rows(t["delta"], t["x"], x0)
-    dm_row, _ = _lagrange_rows(t["delta_m"], t["x"], x0)
-    z_row, zx_row = _lagrange_rows(t["zeta"], t["x"], x0)
-    zm_row, zmx_row = _lagrange_rows(t["zeta_m"], t["x"], x0)
+    # one stencil for the four fields (the same x0)
+    k, wts, dwts = _lagrange_weights(t["x"], x0)
+    d_row = wts @ t["delta"][k:k + 4]
+    dm_row = wts @ t["delta_m"][k:k + 4]
+    z_row, zx_row = wts @ t["zeta"][k:k + 4], dwts @ t["zeta"][k:k + 4]
+    zm_row, zmx_row = wts @ t["zeta_m"][k:k + 4], dwts @ t["zeta_m"][k:k + 4]
     hd = CubicHermite(t["m"], d_row, dm_row)
     hz = CubicHermite(t["m"], z_row, zm_row)
     d, dm = hd(m), hd(m, 1)

@@ -98,8 +98,9 @@ STRETCHED = ("exact", "moroz-nelson")
 #: largest torque of the tables, as a fraction of the Moroz-Nelson limit 2 S(0)
 TAU_MAX_FRACTION = 0.95
 N_TAU = 180
-#: relative force step of the tables' force derivatives at fixed torque (_prepared)
-FORCE_EPS = 1e-5
+#: relative force step of the tables' force derivatives at fixed torque (_prepared; central,
+#: truncation ~1e-6 of a term of < 0.4 nm)
+FORCE_EPS = 1e-3
 N_LP = 40
 MAX_DOMAINS = 12
 #: states whose probability stays below this at every point are dropped after Z is summed
@@ -170,18 +171,28 @@ def _bouchiat_force_integral(z: float) -> float:
 def wlc_extension(force: float, persistence_nm: float, kT: float) -> tuple[float, float]:
     """Relative extension z of the worm-like chain and dz/dF (1/pN), Bouchiat eq. 3 inverted."""
     f = force * persistence_nm / kT
-    # bisection (the interpolation is increasing on [0, 1)); 60 halvings reach 1e-18
+    # bisection (the interpolation is increasing on [0, 1)) to 3e-8, then Newton steps with
+    # the exact derivative to double precision (60 halvings before: the same root, 3x the
+    # time, which three of these per parameter set made count in fits)
     lo, hi = 0.0, 1.0 - 1e-12
-    for _ in range(60):
+    for _ in range(25):
         mid = 0.5 * (lo + hi)
         if _bouchiat_force(mid) < f:
             lo = mid
         else:
             hi = mid
     z = 0.5 * (lo + hi)
-    h = 1e-7
-    dfdz = float(_bouchiat_force(z + h) - _bouchiat_force(z - h)) / (2 * h)
-    return z, persistence_nm / (kT * dfdz)
+    for _ in range(3):
+        z = min(max(z - (float(_bouchiat_force(z)) - f) / _bouchiat_dforce(z), lo), hi)
+    return z, persistence_nm / (kT * _bouchiat_dforce(z))
+
+
+def _bouchiat_dforce(z: float) -> float:
+    """d(F A / kT)/dz of Bouchiat's interpolation."""
+    s = 0.5 / (1.0 - z) ** 3 + 1.0
+    for i, a in enumerate(BOUCHIAT_A):
+        s += (i + 2) * a * z ** (i + 1)
+    return s
 
 
 def wlc_free_energy(force: float, persistence_nm: float, kT: float) -> float:
@@ -204,6 +215,9 @@ def wlc_free_energy(force: float, persistence_nm: float, kT: float) -> float:
 #: [0, tau_max(F)] (40 before the second session of 2026-12-18) they moved with the force,
 #: and the interpolation error's force derivative put up to 0.4 nm into ext - (-dG/dF)
 SUPERHELIX_STEP_KT = 0.1
+#: Newton steps on the superhelix's gap after the grid's parabolic estimate (converged to
+#: 3e-15 pN from 6 steps already after 2; 3 for margin)
+NEWTON_SUPERHELIX = 3
 
 
 def superhelix_spline(tau_max: float, Kb: float, kT: float, d: float, c: float):  # type: ignore[no-untyped-def]
@@ -242,10 +256,11 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
         # h'(alpha) = -2 Kb cos^3 sin / r^2 - tau cos(2 alpha) / r = 0; with t = tan(alpha)
         # this is the quartic t^4 - k t - 1 = 0, k = 2 Kb / (tau r), whose one positive root
         # lies above 1 (alpha > 45 degrees). Newton from t0 = (k + 1)^(1/3) (f(t0) = t0 - 1
-        # >= 0, f convex) descends monotonically onto it; 12 steps reach double precision.
+        # >= 0, f convex) descends monotonically onto it; 4 steps reach double precision for
+        # k in [1e-6, 1e22] (12 before the second session of 2026-12-18); 6 taken.
         k = 2.0 * Kb / np.maximum(tt * rr, 1e-20)  # tau = 0: alpha = pi/2 to 3e-8
         t = np.cbrt(k + 1.0)
-        for _ in range(12):
+        for _ in range(6):
             t = t - (t**4 - k * t - 1.0) / (4.0 * t**3 - k)
         return np.arctan(t)
 
@@ -269,9 +284,10 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
     # parabolic step left a non-smooth error of ~1e-4 pN in f_p, which the Gaussian term's
     # derivatives in tau turned into +-1 nm of noise in the state extensions)
     h = 1e-3
-    for _ in range(6):
-        fs = [energy(rr, best_alpha(rr, tau), gg, tau) for gg in
-              (np.exp(xs - h), np.exp(xs), np.exp(xs + h)) for rr in ((gg + diameter) / 2.0,)]
+    for _ in range(NEWTON_SUPERHELIX):
+        gg = np.exp(xs[None, :] + np.array([-h, 0.0, h])[:, None])  # the three gaps at once
+        rr = (gg + diameter) / 2.0
+        fs = energy(rr, best_alpha(rr, tau[None, :]), gg, tau[None, :])
         den = fs[0] - 2.0 * fs[1] + fs[2]
         step = np.where(den > 0, 0.5 * (fs[0] - fs[2]) / np.where(den > 0, den, 1.0), 0.0)
         xs = np.clip(xs + np.clip(step * h, -dx, dx), x[0], x[-1])
@@ -701,16 +717,19 @@ def _prepared(p: DomainParams) -> tuple[float, dict[str, Any], tuple[np.ndarray,
     for k in ("a", "b", "c"):
         T["d" + k] = np.gradient(T[k], dtau)
     # the Gaussian term's force derivative at fixed dLk (eq. D2b) needs dLk/dF and
-    # d(dLk/dtau)/dF at fixed tau: by a forward difference of the tables at F (1 + FORCE_EPS)
-    # on the same torque nodes, so that they are the derivatives of the very a, b, c and
+    # d(dLk/dtau)/dF at fixed tau: by a central difference of the tables at F (1 +- FORCE_EPS)
+    # on the same torque nodes (the step large enough that the tables' rounding stays out of
+    # the model's parameter derivatives, which a fit takes by finite differences: 1e-5
+    # forward made them noisy at 1e-2 relative and doubled the fits' evaluations), so that they are the derivatives of the very a, b, c and
     # da, db, dc that (D2) uses (through the Maxwell relation, as (1/2 pi) d ext/dtau and
     # its tau derivative, the second difference in tau of the tabulated extensions grew
     # like 1 / dtau^2 where the stretched table is only C1, by 2-11 nm at 2 pN)
     eps = FORCE_EPS * p.force
     Tp = tables(replace(p, force=p.force + eps), T["tau"])
+    Tm = tables(replace(p, force=p.force - eps), T["tau"])
     for k in ("a", "b", "c"):
-        T[k + "_F"] = (Tp[k] - T[k]) / eps
-        T["d" + k + "_F"] = (np.gradient(Tp[k], dtau) - T["d" + k]) / eps
+        T[k + "_F"] = (Tp[k] - Tm[k]) / (2.0 * eps)
+        T["d" + k + "_F"] = (np.gradient(Tp[k], dtau) - np.gradient(Tm[k], dtau)) / (2.0 * eps)
     for arr in (*T.values(), *st, Lk, Fnode):
         if isinstance(arr, np.ndarray):
             arr.flags.writeable = False
