@@ -91,6 +91,28 @@ def test_superhelix_is_a_minimum_and_envelope():
     assert np.all(2 * r > d)
 
 
+@pytest.mark.parametrize("c, d, tau", [(0.562, 4.0, 9.0), (0.562, 4.0, 21.0), (0.3, 2.0, 15.0),
+                                       (5.0, 4.0, 17.1), (5.0, 4.0, 30.0)])
+def test_superhelix_minimum_against_a_dense_search(c, d, tau):
+    """f_p is the minimum over the gap 2r - d in [2e-3, 80] nm (alpha at its optimum) to
+    1e-9 pN, smooth interior minima and the bound alike (c = 5 at tau = 17 pN nm: the
+    profile falls to 80 nm; the clipped stencil used to return the node before, 71 nm)."""
+    A = KB / KT
+    x = np.linspace(math.log(2e-3), math.log(80.0), 400001)
+    g = np.exp(x)
+    rr = (g + d) / 2
+    k = 2 * KB / (tau * rr)
+    t = np.cbrt(k + 1)
+    for _ in range(30):
+        t = t - (t**4 - k * t - 1) / (4 * t**3 - k)
+    al = np.arctan(t)
+    prof = (KB * np.cos(al) ** 4 / (2 * rr**2) + c * KT / A ** (1 / 3) / g ** (2 / 3)
+            - tau * np.sin(2 * al) / (2 * rr))
+    f = D.superhelix(np.array([tau]), KB, KT, d, c)[0][0]
+    assert f == pytest.approx(prof.min(), abs=1e-9)
+    assert f <= prof.min() + 1e-12
+
+
 # ---- limits -------------------------------------------------------------------------------
 
 

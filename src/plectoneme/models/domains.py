@@ -218,6 +218,11 @@ SUPERHELIX_STEP_KT = 0.1
 #: Newton steps on the superhelix's gap after the grid's parabolic estimate (converged to
 #: 3e-15 pN from 6 steps already after 2; 3 for margin)
 NEWTON_SUPERHELIX = 3
+#: gaps 2 r - d of the superhelix's grid search, 2e-3 to 80 nm, log-spaced (45 with the
+#: Newton steps give the same f_p to 1e-14 pN at c <= 1.5, but not at c = 5, where the
+#: profile has two wells near tau = 17 pN nm and both grids miss the lower one by
+#: 4-7e-3 pN: kept at 90)
+N_GAP = 90
 
 
 def superhelix_spline(tau_max: float, Kb: float, kT: float, d: float, c: float):  # type: ignore[no-untyped-def]
@@ -248,7 +253,7 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
     tau = np.asarray(tau, float)
     A = Kb / kT
     conf = confinement * kT / A ** (1.0 / 3.0)
-    gap = np.geomspace(2e-3, 80.0, 90)  # 2 r - d, nm
+    gap = np.geomspace(2e-3, 80.0, N_GAP)  # 2 r - d, nm
     r = (gap + diameter)[None, :] / 2.0
     t = tau[:, None]
 
@@ -270,7 +275,8 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
 
     al = best_alpha(r, t)
     f = energy(r, al, gap[None, :], t)
-    k = np.clip(np.argmin(f, axis=1), 1, gap.size - 2)
+    k_min = np.argmin(f, axis=1)
+    k = np.clip(k_min, 1, gap.size - 2)
     # parabolic refinement in ln(gap)
     x = np.log(gap)
     i = np.arange(tau.size)
@@ -291,6 +297,11 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
         den = fs[0] - 2.0 * fs[1] + fs[2]
         step = np.where(den > 0, 0.5 * (fs[0] - fs[2]) / np.where(den > 0, den, 1.0), 0.0)
         xs = np.clip(xs + np.clip(step * h, -dx, dx), x[0], x[-1])
+    # a minimum at the grid's end is the constrained one there (the gap's bounds; e.g.
+    # c = 5 at tau > 17 pN nm wants more than 80 nm): before, the clipped stencil returned
+    # the next node, 71 nm, with f_p up to 3.7e-3 pN too high
+    edge = (k_min == 0) | (k_min == gap.size - 1)
+    xs = np.where(edge, x[k_min], xs)
     g_best = np.exp(xs)
     r_best = (g_best + diameter) / 2.0
     a_best = best_alpha(r_best, tau)
