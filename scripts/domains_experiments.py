@@ -6,6 +6,7 @@
     PYTHONPATH=src python scripts/domains_experiments.py discrete [B_NM]
     PYTHONPATH=src python scripts/domains_experiments.py dwall DEGREES
     PYTHONPATH=src python scripts/domains_experiments.py dbarrier MODE
+    PYTHONPATH=src python scripts/domains_experiments.py curls MODE
     PYTHONPATH=src python scripts/domains_experiments.py floor NM
     PYTHONPATH=src python scripts/domains_experiments.py family FORCE TORQUE
     PYTHONPATH=src python scripts/domains_experiments.py measure POWER
@@ -46,6 +47,9 @@ curves below), and prints the six summary quantities at 1-4 pN
   only where it lies beyond the forward hemisphere).  A negative result (docs/models.md,
   finding 8): a wall that moves inward as the torque grows removes writhe-carrying
   configurations, so Lk(tau) is not monotone and the torque curves break;
+* ``curls``: curls (n = 1, Lp = 0, the loop alone) without the neck's contact factor
+  (D4) and its extension; MODE 0 as the first cell of the Lp integral, MODE 1 as a discrete
+  state with weight Lfree / lambda (docs/models.md, finding 9);
 * ``geo``: instead of the neck term, each domain gives back DZ nm of extension with free
   energy -F DZ (a force-independent offset);
 * ``measure``: W_n's measure lambda^(-POWER n) instead of lambda^(-2n) (the two zero-mode
@@ -142,6 +146,37 @@ def use_discrete_wall(degrees: float) -> None:
     table = {**old, "x": x, "m": m,
              **{key: np.stack([v] * k) for key, v in fields.items()}}
     W._discrete_table = lambda: table  # type: ignore[assignment]
+
+
+def use_curls(mode: float) -> None:
+    """Curls (n = 1, Lp = 0: the end loop alone, no superhelix; the simulation's loops with
+    no contact, finding 8) without the neck's contact factor (eq. D4) and its extension.
+    MODE 0: the curl stays the first cell of the Lp integral (weight 2.5 nm x Lfree /
+    lambda^2, grid-dependent); MODE 1: the curl is a discrete state with one positional zero
+    mode, weight Lfree / lambda, extension partner kT / (2F).  The model's source is patched
+    in this process (the patch refuses to apply if the source has changed)."""
+    src = Path(D.__file__).read_text()
+    a = """                  + n * ln_neck + np.log(wq[ok]))"""
+    b = """             + kT * nn * ((0.5 * MEASURE_LAMBDA_POWER + (NECK_POWER if p.neck else 0.0)) / F"""
+    if src.count(a) != 1 or src.count(b) != 1:
+        raise SystemExit("curls: the model's source has changed; update the patch")
+    curl = "((nn == 1) & (LL == 0))"
+    if mode:
+        c = """        if n >= 2:
+            lw = np.where(Lp > 0, lw, -np.inf)"""
+        if src.count(c) != 1:
+            raise SystemExit("curls: the model's source has changed; update the patch")
+        src = src.replace(c, c + """
+        else:  # experiment: the curl as a discrete state, weight Lfree / lambda
+            lw = np.where(Lp > 0, lw, np.log(fr) - math.log(lam))""")
+        src = src.replace(b, f"""             + {curl} * kT * (0.5 - 0.5 * MEASURE_LAMBDA_POWER
+                              - (NECK_POWER if p.neck else 0.0)) / F
+""" + b)
+    else:
+        src = src.replace(a, """                  + n * ln_neck - np.where(Lp > 0, 0.0, ln_neck) + np.log(wq[ok]))""")
+        src = src.replace(b, f"""             - {curl} * kT * (NECK_POWER if p.neck else 0.0) / F
+""" + b)
+    exec(compile(src, D.__file__, "exec"), D.__dict__)  # noqa: S102
 
 
 def use_discrete_barrier(mode: float) -> None:
@@ -395,7 +430,7 @@ def main(argv: list[str]) -> int:
     # one experiment or several in a row (e.g. ``wall 100 lnlp 2 10``): each takes its
     # numbers up to the next experiment's name
     known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure", "dwall", "geo",
-             "dbarrier")
+             "dbarrier", "curls")
     if not argv or argv[0] not in known:
         print(__doc__)
         return 2
@@ -418,6 +453,8 @@ def main(argv: list[str]) -> int:
             use_discrete_wall(args[0])
         elif name == "dbarrier":
             use_discrete_barrier(args[0])
+        elif name == "curls":
+            use_curls(args[0])
         elif name == "geo":
             use_geometric_offset(args[0])
         elif name == "lnlp":
