@@ -204,3 +204,47 @@ def test_collect_merges_a_new_ladder_onto_the_tables(tmp_path):
     (main / "results.csv").write_text("turns,extension_nm\n20,2499\n")
     points, _ = col.merge_condition([main, new], base, "F2_L3000")
     assert {float(p["turns"]) for p in points} == {20.0, 24.0, 24.5, 25.0}
+
+
+def test_default_runs_falls_back_to_the_wheels_copy(tmp_path, monkeypatch):
+    # an installed wheel has no repository around it: docs/data travels inside the package
+    # (pyproject.toml force-include -> plectoneme/reference_data), and default_runs finds it
+    from plectoneme import validation_plot as vp
+
+    monkeypatch.delenv("PLECTONEME_RUNS", raising=False)
+    fake = tmp_path / "site" / "pkgs" / "plectoneme" / "validation_plot.py"
+    monkeypatch.setattr(vp, "__file__", str(fake))
+    monkeypatch.setattr(vp, "PACKAGED_DATA", tmp_path / "missing")
+    assert vp.default_runs() is None
+    packaged = tmp_path / "reference_data"
+    packaged.mkdir()
+    monkeypatch.setattr(vp, "PACKAGED_DATA", packaged)
+    assert vp.default_runs() == packaged
+    monkeypatch.setenv("PLECTONEME_RUNS", str(tmp_path))
+    assert vp.default_runs() == tmp_path
+
+
+def test_pyproject_ships_the_reference_tables():
+    import tomllib
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    conf = tomllib.loads((root / "pyproject.toml").read_text())
+    inc = conf["tool"]["hatch"]["build"]["targets"]["wheel"]["force-include"]
+    assert inc["docs/data"] == "plectoneme/reference_data"
+    assert (root / "docs" / "data" / "F2_L750_points.csv").exists()
+
+
+def test_figure_validation_without_data_says_so(tmp_path):
+    import warnings
+
+    from plectoneme.errors import PlectonemeWarning
+    from plectoneme.validation_plot import figure_validation
+
+    empty = tmp_path / "runs"
+    empty.mkdir()
+    with warnings.catch_warnings(record=True) as got:
+        warnings.simplefilter("always")
+        figure_validation(tmp_path / "out", runs=empty)
+    assert any(issubclass(w.category, PlectonemeWarning)
+               and "no simulation data found" in str(w.message) for w in got)

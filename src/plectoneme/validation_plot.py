@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -26,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from .curves import TRANSITION_QUANTITIES
+from .errors import PlectonemeWarning
 from .figures import FigureResult, _pyplot, _write_csv
 from .validation import (
     MODEL_STEP_TURNS,
@@ -44,13 +46,20 @@ _COLORS = {"domains": "C3", "marko2007": "C0", "purohit2008 free energy": "C2",
            "purohit2008 constant torque": "C1"}
 
 
+#: where an installed wheel keeps its copy of docs/data (pyproject.toml, force-include)
+PACKAGED_DATA = Path(__file__).resolve().parent / "reference_data"
+
+
 def default_runs() -> Path | None:
-    """$PLECTONEME_RUNS, else the repository's docs/data, else None."""
+    """$PLECTONEME_RUNS, else the repository's docs/data (a checkout, an editable install),
+    else the wheel's copy of it (PACKAGED_DATA), else None."""
     env = os.environ.get("PLECTONEME_RUNS")
     if env:
         return Path(env)
     here = Path(__file__).resolve().parents[2] / "docs" / "data"
-    return here if here.is_dir() else None
+    if here.is_dir():
+        return here
+    return PACKAGED_DATA if PACKAGED_DATA.is_dir() else None
 
 
 def _turns_max(force: float, length: float) -> float:
@@ -82,6 +91,10 @@ def figure_validation(out_dir: str | Path, runs: str | Path | None = None,
     runs = runs if runs is not None else default_runs()
     conds: list[Condition] = find_conditions(runs) if runs is not None and Path(runs).is_dir() \
         else []
+    if not conds:
+        warnings.warn(f"figure validation: no simulation data found ({runs or 'no directory'}; "
+                      "set PLECTONEME_RUNS to a directory of sweeps or of docs/data tables): "
+                      "the models only", PlectonemeWarning, stacklevel=2)
     plt = _pyplot()
     rows: list[dict] = []
 
