@@ -218,11 +218,10 @@ SUPERHELIX_STEP_KT = 0.1
 #: Newton steps on the superhelix's gap after the grid's parabolic estimate (converged to
 #: 3e-15 pN from 6 steps already after 2; 3 for margin)
 NEWTON_SUPERHELIX = 3
-#: gaps 2 r - d of the superhelix's grid search, 2e-3 to 80 nm, log-spaced (45 with the
-#: Newton steps give the same f_p to 1e-14 pN at c <= 1.5, but not at c = 5, where the
-#: profile has two wells near tau = 17 pN nm and both grids miss the lower one by
-#: 4-7e-3 pN: kept at 90)
-N_GAP = 90
+#: gaps 2 r - d of the superhelix's grid search, 2e-3 to 80 nm, log-spaced: the grid only
+#: brackets the minimum for the Newton steps (45, 30 and 90 nodes give the same f_p to
+#: 6e-10 pN against a 2e5-point search, c = 0.01-5, tau = 0.5-60 pN nm; 90 before)
+N_GAP = 45
 
 
 def superhelix_spline(tau_max: float, Kb: float, kT: float, d: float, c: float):  # type: ignore[no-untyped-def]
