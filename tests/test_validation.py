@@ -141,10 +141,8 @@ def test_simulation_segment_is_the_simulators_default():
     assert cal.calibrate.__defaults__[-1] == V.SIMULATION_SEGMENT_NM
 
 
-def test_collect_merges_ladders_in_their_order(tmp_path):
-    # docs/data/collect.py: main ladder, then _transition, _transition_long, _plateau; a
-    # later ladder wins the turns it shares with an earlier one (4 pN: the plateau ladder,
-    # the longest equilibration, keeps 11 and 12 turns against the transition ladders)
+def _collect_module():
+    """docs/data/collect.py, imported from its file (it is a script, not a module)."""
     import importlib.util
     from pathlib import Path
 
@@ -153,6 +151,14 @@ def test_collect_merges_ladders_in_their_order(tmp_path):
     assert spec is not None and spec.loader is not None
     col = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(col)
+    return col
+
+
+def test_collect_merges_ladders_in_their_order(tmp_path):
+    # docs/data/collect.py: main ladder, then _transition, _transition_long, _plateau; a
+    # later ladder wins the turns it shares with an earlier one (4 pN: the plateau ladder,
+    # the longest equilibration, keeps 11 and 12 turns against the transition ladders)
+    col = _collect_module()
     ladders = {"F4_L750": (10, 11, 12, 13), "F4_L750_plateau": (11, 12, 13),
                "F4_L750_transition_long": (10, 11, 12), "F4_L750_transition": (10, 10.5)}
     dirs = []
@@ -173,14 +179,7 @@ def test_collect_merges_a_new_ladder_onto_the_tables(tmp_path):
     # new machine; the tables' own ladders (each row names its ladder) take part in the
     # merge, a new ladder in the runs directory wins the turns it shares with them, and a
     # ladder present in both comes from the runs directory
-    import importlib.util
-    from pathlib import Path
-
-    root = Path(__file__).resolve().parents[1]
-    spec = importlib.util.spec_from_file_location("collect", root / "docs" / "data" / "collect.py")
-    assert spec is not None and spec.loader is not None
-    col = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(col)
+    col = _collect_module()
     base = tmp_path / "data"
     base.mkdir()
     (base / "F2_L3000_points.csv").write_text(
