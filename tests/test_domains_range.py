@@ -101,9 +101,11 @@ def test_stretched_state_torque_limit():
     assert W.beyond_barrier(24.0, 0.5) == 0.0
     m = W.max_torque(2.0, 205.0, KT) / (2 * math.sqrt(205.0 * 2.0))
     assert W.beyond_barrier(24.0, m - 0.01) < W.MAX_BEYOND_BARRIER < W.beyond_barrier(24.0, m + 0.01)
-    # the model's torque grid stops there
+    # the model's torque grid stops there: at its last node (multiples of TAU_STEP_KT kT)
+    # at or below that limit
     p = get_model("domains").domain_params(2.0, None)
-    assert D.tables(p)["tau"][-1] == pytest.approx(W.max_torque(2.0, 205.0, KT))
+    top, limit = D.tables(p)["tau"][-1], W.max_torque(2.0, 205.0, KT)
+    assert limit - D.TAU_STEP_KT * KT < top <= limit
 
 
 def test_points_in_blocks_equal_one_block(model, monkeypatch):

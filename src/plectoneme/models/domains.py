@@ -89,7 +89,7 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
 
 #: calibrated effective constants (docs/models.md, "domains: calibration")
 DEFAULT_CONFINEMENT = 0.562
-DEFAULT_LOOP_FREE_ENERGY_KT = -4.455
+DEFAULT_LOOP_FREE_ENERGY_KT = -4.45
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
@@ -97,10 +97,21 @@ STRETCHED = ("exact", "moroz-nelson")
 
 #: largest torque of the tables, as a fraction of the Moroz-Nelson limit 2 S(0)
 TAU_MAX_FRACTION = 0.95
-N_TAU = 180
-#: relative force step of the tables' force derivatives at fixed torque (_prepared; central,
-#: truncation ~1e-6 of a term of < 0.4 nm)
-FORCE_EPS = 1e-3
+#: torque step of the tables (in kT, i.e. pN nm / kT): the nodes are k TAU_STEP_KT kT up to
+#: the largest one at or below the stretched state's limit, the same nodes at every force
+#: and modulus.  Before the second session of 2026-12-18 they were N_TAU = 180 nodes spread
+#: over [0, tau_max(F, Kb)], so they moved with F and Kb, and the piecewise-linear Lk's
+#: interpolation error (~0.007 pN nm in F_tau) moved with them, by a whole cell per 1% of
+#: force: its force derivative put up to 1 nm into ext - (-dG/dF), and a fit's finite
+#: differences in Kb saw it too.  0.036 kT is the old step at 2 pN (0.149 pN nm).
+TAU_STEP_KT = 0.036
+#: relative force step of the tables' force derivatives at fixed torque (_prepared; central).
+#: Large on purpose: chi = dLk/dtau holds the stretched table's second derivative in m,
+#: which its cubic Hermite makes piecewise linear, so d chi/dF at fixed tau jumps at every
+#: m node (by ~4 nm in the straight state's (D2b) term at 1 pN with a step of 1e-3); 0.04
+#: (m moves by ~0.4 of a table cell) averages over the jumps (the term then varies by
+#: < 0.4 nm from one torque step to the next), truncation O(eps^2) on a term of ~1 nm
+FORCE_EPS = 0.04
 N_LP = 40
 MAX_DOMAINS = 12
 #: states whose probability stays below this at every point are dropped after Z is summed
@@ -548,8 +559,8 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
     """The coefficients A, B, C of eq. (D1), their linking numbers a, b, c and extensions.
 
     a = -A'/2pi, b = -B'/2pi, c = -C'/2pi (turns, turns/nm, turns); aF = -dA/dF etc. (nm).
-    On N_TAU torques up to the stretched state's limit, or on ``tau_nodes`` (pN nm, uniform
-    from 0, within that limit: for the force derivatives at fixed torques in _prepared).
+    On the torques k TAU_STEP_KT kT up to the stretched state's limit, or on ``tau_nodes``
+    (pN nm, uniform from 0: for the force derivatives at fixed torques in _prepared).
     """
     F, L, Kb, Kt, kT = p.force, p.length, p.bend_modulus, p.twist_modulus, p.kT
     Apers = Kb / kT
@@ -562,7 +573,9 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
         # beyond it the ground state of W1 leaves its well (twisted_wlc.max_torque)
         tau_max = min(tau_max, max_torque(F, Kb, kT))
     if tau_nodes is None:
-        tau = np.linspace(0.0, tau_max, N_TAU)
+        step = TAU_STEP_KT * kT
+        tau = step * np.arange(int(math.floor(tau_max / step * (1.0 + 1e-12))) + 1)
+        tau_max = float(tau[-1])
     else:
         tau = np.asarray(tau_nodes, float)
         tau_max = float(tau[-1])
@@ -728,9 +741,8 @@ def _prepared(p: DomainParams) -> tuple[float, dict[str, Any], tuple[np.ndarray,
         T["d" + k] = np.gradient(T[k], dtau)
     # the Gaussian term's force derivative at fixed dLk (eq. D2b) needs dLk/dF and
     # d(dLk/dtau)/dF at fixed tau: by a central difference of the tables at F (1 +- FORCE_EPS)
-    # on the same torque nodes (the step large enough that the tables' rounding stays out of
-    # the model's parameter derivatives, which a fit takes by finite differences: 1e-5
-    # forward made them noisy at 1e-2 relative and doubled the fits' evaluations), so that they are the derivatives of the very a, b, c and
+    # on the same torque nodes (FORCE_EPS: why it is large; 1e-5 forward also made the
+    # model's parameter derivatives noisy at 1e-2 relative and doubled a fit's evaluations), so that they are the derivatives of the very a, b, c and
     # da, db, dc that (D2) uses (through the Maxwell relation, as (1/2 pi) d ext/dtau and
     # its tau derivative, the second difference in tau of the tabulated extensions grew
     # like 1 / dtau^2 where the stretched table is only C1, by 2-11 nm at 2 pN)
@@ -843,21 +855,15 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         shape = np.where(first, frac * frac, frac)
         dshape = np.where(first, 2.0 * frac, 1.0)
         d1 = d1a + shape * (d1b - d1a)
-        # the Legendre transform (D2) needs dLk/dtau > 0 across the cell: where the guard
-        # in solve() flattened Lk (a state whose loops' writhe falls with the torque faster
-        # than its twist grows: many curls at low force) the state is unstable at fixed dLk
-        # and is left out. Floored at 1e-12 instead, (kT/2) ln(dLk/dtau) gave such a state a
-        # spurious weight (0.3 pN, 3 turns: one n = 2 state at P = 0.88 and a 200-nm dip in
-        # the hat curve).
-        inside = inside & rising & (d1a > 0) & (d1b > 0)
-        # d ln(d1) / dLk of that interpolant: the state torque is then exactly
-        # (1/2 pi) dG/dLk of eq. (D2) as evaluated here
+        d1_tau = dshape * (d1b - d1a) / dtau
         pos = d1 > 1e-12
-        dlnd1 = np.where(pos, dshape * (d1b - d1a) / np.where(pos, d1, 1.0), 0.0) \
-            / np.where(rising, dLk, np.inf)
+        inside = inside & rising & (d1a > 0) & (d1b > 0) & pos
+        # d ln(d1) / dtau of that interpolant (for the extension's term of D2b) and
+        # d ln(d1) / dLk (dtau/dLk of the piecewise-linear Lk): the state torque is then
+        # exactly (1/2 pi) dG/dLk of eq. (D2) as evaluated here
+        dlnchi = np.where(inside, d1_tau / np.where(pos, d1, 1.0), 0.0)
+        dlnd1 = dlnchi * dtau / np.where(rising, dLk, np.inf)
         d1 = np.where(inside, np.maximum(d1, 1e-12), 1.0)
-        # d ln(dLk/dtau) / dtau of the same interpolant, for the extension's term of (D2b)
-        dlnchi = np.where(inside, dshape * (d1b - d1a) / dtau / d1, 0.0)
         G = Fs + TWO_PI * ts * target[None, :] + 0.5 * kT * np.log(d1)
         lw = np.where(inside, lnW[lo:hi, None] - G / kT, -np.inf)
         return jj, frac, inside, ts, dlnd1, d1, dlnchi, lw
