@@ -574,7 +574,7 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
         tau_max = min(tau_max, max_torque(F, Kb, kT))
     if tau_nodes is None:
         step = TAU_STEP_KT * kT
-        tau = step * np.arange(int(math.floor(tau_max / step * (1.0 + 1e-12))) + 1)
+        tau = step * np.arange(math.floor(tau_max / step * (1.0 + 1e-12)) + 1)
         tau_max = float(tau[-1])
     else:
         tau = np.asarray(tau_nodes, float)
