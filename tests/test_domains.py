@@ -149,12 +149,12 @@ def test_zero_turns_is_the_worm_like_chain(F):
 def test_extension_is_minus_force_derivative_of_free_energy(F, L, turns):
     """ext = -dG/dF at fixed dLk (central differences), state by state summed: the clamped
     ends' kT/(2F) with its free energy, the Gaussian term of (D2) with its partner (D2b),
-    on torque nodes that do not move with F (TAU_STEP_KT).  At dLk = 0 exact to 1e-3 nm;
-    elsewhere to 1.3 nm (0.2%; 1.03 nm seen, of either sign): G's force derivative carries
-    the stretched table's interpolation noise (its Gaussian term's chi holds the table's
-    second derivative in m, piecewise linear), which (D2b) averages over a table cell
-    (FORCE_EPS) rather than follows (docs/models.md).  Before (D2b) and g_end0 the
-    difference was +0.6 to +4.7 nm at these points, of one sign."""
+    on torque nodes that do not move with F (TAU_STEP_KT), the stretched table C2 in m.  At
+    dLk = 0 exact to 1e-3 nm; elsewhere to 0.15 nm (0.03%; 0.087 nm seen): the rest is the
+    stretched table's own Maxwell error (its tabulated extension is not exactly -d/dF of
+    its interpolated free energy).  Before (D2b) and g_end0 the difference was +0.6 to
+    +4.7 nm at these points, of one sign; with them but with the Hermite table in m, of
+    either sign up to 1.7 nm."""
     m = get_model("domains")
     t = np.array(turns)
     prm = {"length": L, "segment_length": 3.0}
@@ -164,7 +164,7 @@ def test_extension_is_minus_force_derivative_of_free_energy(F, L, turns):
     ext = D.solve(m.domain_params(F, prm), t, states=False)["extension_nm"]
     diff = ext + (gp - gm) / (2 * h)
     assert abs(diff[0]) < 1e-3
-    assert np.max(np.abs(diff)) < 1.3
+    assert np.max(np.abs(diff)) < 0.15
 
 
 def test_high_force_limit(model):
@@ -438,10 +438,11 @@ def test_neck_option():
     # neck=False with its own calibration (confinement 0.580, loop_free_energy -1.54 kT) is
     # the model before eq. (D4): its 2 pN, 750 nm summaries as docs/models.md gave them in
     # the fourth session of 2026-12-16 (fine grid: buckling 7.19 turns, jump 53.3 nm; the
-    # fixed-dLk extension term (D2b) and the force-independent torque nodes of the second
-    # session of 2026-12-18 moved them by < 0.01 turns and < 0.1 nm)
+    # fixed-dLk extension term (D2b), the force-independent torque nodes and the stretched
+    # table's spline in m of the second session of 2026-12-18 moved them by < 0.01 turns
+    # and 0.3 nm, which the tolerance takes)
     s = get_model("domains", neck=False).curve(
         2.0, np.arange(0.0, 22.0, 0.05),
         {"segment_length": 3.0, "confinement": 0.580, "loop_free_energy": -1.54}).transition()
     assert s["buckling_turns"] == pytest.approx(7.19, abs=0.01)
-    assert s["jump_nm"] == pytest.approx(53.3, abs=0.1)
+    assert s["jump_nm"] == pytest.approx(53.3, abs=0.5)

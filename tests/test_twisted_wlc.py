@@ -130,3 +130,38 @@ def test_domains_pre_buckling_shortening_against_the_simulation():
     for stretched, lo, hi in (("exact", 0.9, 1.1), ("moroz-nelson", 0.6, 0.8)):
         c = get_model("domains", stretched=stretched).curve(2.0, [0.0, 6.0])
         assert lo < (c.extension_nm[0] - c.extension_nm[1]) / sim < hi, stretched
+
+
+def test_clamped_spline_slopes_are_scipys():
+    from scipy.interpolate import CubicSpline
+
+    from plectoneme.interp import CubicHermite, clamped_spline_slopes
+
+    x = np.sort(np.random.default_rng(1).uniform(0.0, 3.0, 12))
+    y = np.sin(2 * x)
+    d0, dn = 2.0, 2 * np.cos(2 * x[-1])
+    s = clamped_spline_slopes(x, y, d0, dn)
+    ref = CubicSpline(x, y, bc_type=((1, d0), (1, dn)))
+    t = np.linspace(x[0], x[-1], 400)
+    np.testing.assert_allclose(CubicHermite(x, y, s)(t), ref(t), atol=1e-13)
+    np.testing.assert_allclose(s, ref(x, 1), atol=1e-12)
+
+
+@pytest.mark.parametrize("segment", [0.0, 3.0])
+def test_stretched_writhe_has_a_continuous_torque_derivative(segment):
+    """The stretched part's writhe per length w(tau) is C1 across the table's m nodes (Delta
+    C2 in m: the clamped cubic spline), so dLk/dtau of the domains model's states, and the
+    force derivative of its Gaussian term, do not jump there (docs/models.md, "Fixed dLk")."""
+    from plectoneme import twisted_wlc as TW
+
+    kt = KB_PN_NM_PER_K * 300.0
+    F, kb = 1.0, 205.0
+    a = kb * F / kt**2
+    t = TW._discrete_table() if segment else TW._table()
+    for mn in t["m"][5:30:6]:
+        tau0 = mn * 2 * math.sqrt(a) * kt
+        e = 1e-4 * tau0
+        w = TW.twist_part(F, np.array([tau0 - 2 * e, tau0 - e, tau0 + e, tau0 + 2 * e]), kb, kt,
+                          segment)["w"]
+        left, right = (w[1] - w[0]) / e, (w[3] - w[2]) / e
+        assert right == pytest.approx(left, rel=2e-3, abs=1e-9)

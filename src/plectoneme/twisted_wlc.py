@@ -46,7 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ParameterError
-from .interp import CubicHermite
+from .interp import CubicHermite, clamped_spline_slopes
 
 #: the stretched state's tangents stay in the forward hemisphere (module docstring)
 WALL = 0.5 * math.pi
@@ -289,7 +289,13 @@ def _twist_from(t: dict[str, np.ndarray], force: float, tau: np.ndarray, Kb: flo
     dm_row = wts @ t["delta_m"][k:k + 4]
     z_row, zx_row = wts @ t["zeta"][k:k + 4], dwts @ t["zeta"][k:k + 4]
     zm_row, zmx_row = wts @ t["zeta_m"][k:k + 4], dwts @ t["zeta_m"][k:k + 4]
-    hd = CubicHermite(t["m"], d_row, dm_row)
+    # Delta in m: the clamped cubic spline through the nodes (C2; end slopes from the
+    # table), so that the writhe's torque derivative, which the domains model's Gaussian
+    # term holds, is continuous: with the table's slopes at every node (cubic Hermite, C1)
+    # it jumped at each m node and the force derivative of that term by up to 4 nm
+    # (docs/models.md, "Fixed dLk"); zeta keeps its tabulated slopes
+    hd = CubicHermite(t["m"], d_row, clamped_spline_slopes(t["m"], d_row, float(dm_row[0]),
+                                                           float(dm_row[-1])))
     hz = CubicHermite(t["m"], z_row, zm_row)
     d, dm = hd(m), hd(m, 1)
     z, zm = hz(m), hz(m, 1)

@@ -105,13 +105,13 @@ TAU_MAX_FRACTION = 0.95
 #: force: its force derivative put up to 1 nm into ext - (-dG/dF), and a fit's finite
 #: differences in Kb saw it too.  0.036 kT is the old step at 2 pN (0.149 pN nm).
 TAU_STEP_KT = 0.036
-#: relative force step of the tables' force derivatives at fixed torque (_prepared; central).
-#: Large on purpose: chi = dLk/dtau holds the stretched table's second derivative in m,
-#: which its cubic Hermite makes piecewise linear, so d chi/dF at fixed tau jumps at every
-#: m node (by ~4 nm in the straight state's (D2b) term at 1 pN with a step of 1e-3); 0.04
-#: (m moves by ~0.4 of a table cell) averages over the jumps (the term then varies by
-#: < 0.4 nm from one torque step to the next), truncation O(eps^2) on a term of ~1 nm
-FORCE_EPS = 0.04
+#: relative force step of the tables' force derivatives at fixed torque (_prepared;
+#: central; the results agree to 0.01 nm between 1e-3 and 0.04).  chi = dLk/dtau holds the
+#: stretched table's second derivative in m: with the table's cubic Hermite in m it was
+#: piecewise linear and d chi/dF jumped at every m node (+-2 nm in the straight state's
+#: (D2b) term near buckling at 1 pN, growing as the torque step shrank); the clamped cubic
+#: spline in m (twisted_wlc._twist_from, C2) removed that
+FORCE_EPS = 0.01
 N_LP = 40
 MAX_DOMAINS = 12
 #: states whose probability stays below this at every point are dropped after Z is summed
