@@ -249,8 +249,9 @@ def twist_part(force: float, tau: np.ndarray, Kb: float, kT: float,
 
     Returns ``f`` (pN: free energy per length, kT^2/Kb Delta), ``w`` (turns/nm: writhe per
     length -(1/2 pi) df/dtau), ``zeta`` (relative extension -df/dF) and ``dzeta_dF`` (1/pN),
-    all relative to tau = 0 at the same force.  Numpy only (cubic Lagrange in ln a, cubic
-    Hermite in m with the tabulated slopes).  ``segment_length`` b > 0: the discrete chain
+    all relative to tau = 0 at the same force.  Numpy only (cubic Lagrange in ln a; in m,
+    the clamped cubic spline through the nodes for Delta, C2, and the cubic Hermite with the
+    tabulated slopes for zeta).  ``segment_length`` b > 0: the discrete chain
     of the simulator (segment b, ``simulation.discrete_table``) instead of the continuum,
     linear in b/A between the table's slices; 0: the continuum (W1).
     """
