@@ -135,3 +135,20 @@ def test_long_molecule_plateau_is_smooth(model):
     c = model.curve(2.0, t, {"length": 10000.0})
     assert np.ptp(c.torque_pNnm) < 0.05
     assert np.all(np.diff(c.extension_nm) < 0) and np.abs(np.diff(c.extension_nm, 2)).max() < 0.5
+
+
+def test_summaries_converged_in_the_torque_step(monkeypatch):
+    # halving the tables' torque step changes the 1 pN transition by < 0.05 nm of jump and
+    # < 0.005 pN nm of overshoot (with the stretched table's Hermite in m, before the
+    # spline, the jump moved by 1-2 nm between such steps: docs/models.md, "Fixed dLk")
+    grid = np.arange(3.0, 9.0, 0.05)
+    prm = {"segment_length": 3.0}
+    out = []
+    for step in (D.TAU_STEP_KT, D.TAU_STEP_KT / 2):
+        monkeypatch.setattr(D, "TAU_STEP_KT", step)
+        D._prepared.cache_clear()
+        out.append(get_model("domains").curve(1.0, grid, prm).transition())
+    D._prepared.cache_clear()
+    assert out[1]["jump_nm"] == pytest.approx(out[0]["jump_nm"], abs=0.05)
+    assert out[1]["torque_overshoot_pNnm"] == pytest.approx(out[0]["torque_overshoot_pNnm"], abs=5e-3)
+    assert out[1]["buckling_turns"] == pytest.approx(out[0]["buckling_turns"], abs=2e-3)
