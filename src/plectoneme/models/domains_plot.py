@@ -60,8 +60,9 @@ def plot_dependence(path: str | Path, simulation: Mapping[str, Sequence[tuple]] 
               ("F_jump", "forces", "F (pN), L = 750 nm", "jump (nm)"))
     for a, (key, xkey, xl, yl) in zip(ax.flat, panels):
         a.plot(d[xkey], d[key], "o-", label="domains")
-        for x, v, e in (simulation or {}).get(key, []):
-            a.errorbar([x], [v], yerr=[e], fmt="s", color="k", label="simulation")
+        for i, (x, v, e) in enumerate((simulation or {}).get(key, [])):
+            a.errorbar([x], [v], yerr=[e], fmt="s", color="k",
+                       label="simulation" if i == 0 else None)
         a.set_xlabel(xl)
         a.set_ylabel(yl)
     ax[0, 0].legend()
