@@ -194,13 +194,6 @@ def _lagrange_weights(x: np.ndarray, x0: float) -> tuple[int, np.ndarray, np.nda
     return k, wts, dwts / h
 
 
-def _lagrange_rows(field: np.ndarray, x: np.ndarray, x0: float) -> tuple[np.ndarray, np.ndarray]:
-    """Cubic (4-point) Lagrange interpolation of the table's rows at x0, and d/dx."""
-    k, wts, dwts = _lagrange_weights(x, x0)
-    rows = field[k:k + 4]
-    return wts @ rows, dwts @ rows
-
-
 def max_torque(force: float, Kb: float, kT: float) -> float:
     """The largest torque (pN nm) at which the stretched state of (W1) exists:
     m_valid(a) 2 sqrt(Kb F), m_valid where the ground state's probability beyond the barrier

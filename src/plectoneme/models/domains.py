@@ -575,10 +575,9 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
     if tau_nodes is None:
         step = TAU_STEP_KT * kT
         tau = step * np.arange(math.floor(tau_max / step * (1.0 + 1e-12)) + 1)
-        tau_max = float(tau[-1])
     else:
         tau = np.asarray(tau_nodes, float)
-        tau_max = float(tau[-1])
+    tau_max = float(tau[-1])
     S = np.sqrt(X0 - tau * tau / 4.0)
     g, dz_dF = 0.0, 0.0
     z, dz_dF = wlc_extension(F, Apers, kT)
@@ -740,12 +739,11 @@ def _prepared(p: DomainParams) -> tuple[float, dict[str, Any], tuple[np.ndarray,
     for k in ("a", "b", "c"):
         T["d" + k] = np.gradient(T[k], dtau)
     # the Gaussian term's force derivative at fixed dLk (eq. D2b) needs dLk/dF and
-    # d(dLk/dtau)/dF at fixed tau: by a central difference of the tables at F (1 +- FORCE_EPS)
-    # on the same torque nodes (FORCE_EPS: why it is large; 1e-5 forward also made the
-    # model's parameter derivatives noisy at 1e-2 relative and doubled a fit's evaluations), so that they are the derivatives of the very a, b, c and
-    # da, db, dc that (D2) uses (through the Maxwell relation, as (1/2 pi) d ext/dtau and
-    # its tau derivative, the second difference in tau of the tabulated extensions grew
-    # like 1 / dtau^2 where the stretched table is only C1, by 2-11 nm at 2 pN)
+    # d(dLk/dtau)/dF at fixed tau: a central difference of the tables at F (1 +- FORCE_EPS)
+    # on the same torque nodes, so that they are the derivatives of the very a, b, c and
+    # da, db, dc that (D2) uses (a forward step of 1e-5 made the model's parameter
+    # derivatives noisy and doubled a fit's evaluations; the Maxwell route, (1/2 pi) times
+    # tau derivatives of the tabulated extensions, amplified the table's kinks by 1/dtau^2)
     eps = FORCE_EPS * p.force
     Tp = tables(replace(p, force=p.force + eps), T["tau"])
     Tm = tables(replace(p, force=p.force - eps), T["tau"])
@@ -856,6 +854,12 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         dshape = np.where(first, 2.0 * frac, 1.0)
         d1 = d1a + shape * (d1b - d1a)
         d1_tau = dshape * (d1b - d1a) / dtau
+        # the Legendre transform (D2) needs dLk/dtau > 0 across the cell: where the guard
+        # in solve() flattened Lk (a state whose loops' writhe falls with the torque faster
+        # than its twist grows: many curls at low force) the state is unstable at fixed dLk
+        # and is left out. Floored at 1e-12 instead, (kT/2) ln(dLk/dtau) gave such a state a
+        # spurious weight (0.3 pN, 3 turns: one n = 2 state at P = 0.88 and a 200-nm dip in
+        # the hat curve).
         pos = d1 > 1e-12
         inside = inside & rising & (d1a > 0) & (d1b > 0) & pos
         # d ln(d1) / dtau of that interpolant (for the extension's term of D2b) and
