@@ -318,3 +318,13 @@ def test_real_processes_give_one_line_and_status_2(tmp_path, argv):
     assert len(r.stderr.strip().splitlines()) == 1
     assert r.stderr.startswith("plectoneme: error: ")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_buckled_centerline_of_one_point_is_refused_by_the_option_name(capsys):
+    # before, --centerline 1 passed argparse and failed inside as "n_points must be ..."
+    from plectoneme.cli import main
+    code = main(["buckled", "--force", "1", "--torque", "15", "--length", "200",
+                 "--centerline", "1"])
+    assert code == 2
+    assert "argument --centerline: centerline must be 0 (none) or an integer in [2" in \
+        capsys.readouterr().err

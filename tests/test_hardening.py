@@ -125,3 +125,13 @@ def test_long_molecule_is_bounded_in_time_and_gives_a_plectoneme():
 def test_odijk_form_refuses_low_force():
     with pytest.raises(ParameterError, match="wlc form 1"):
         get_model("wlc").curve(0.01, [0.0], {"form": 1})
+
+
+@pytest.mark.parametrize("form", [0.5, 0.3, 0.9999])
+def test_wlc_form_is_a_switch_not_rounded(form):
+    # form is 0 or 1; before, 0.5 and 0.3 were rounded to 0 (and 0.9999 to 1) silently
+    with pytest.raises(ParameterError, match="form must be 0 .* or 1"):
+        get_model("wlc").curve(2.0, [0.0], {"form": form})
+    ms = get_model("wlc").curve(2.0, [0.0], {"form": 0}).extension_nm[0]
+    od = get_model("wlc").curve(2.0, [0.0], {"form": 1.0}).extension_nm[0]
+    assert ms != od

@@ -32,12 +32,20 @@ def configure_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--reading", choices=["exact", "paper"], default="exact",
                    help="elliptic argument c s/lambda (exact) or s/lambda (paper, as printed) "
                         + h.default_text("exact"))
-    p.add_argument("--centerline", type=h.int_type("centerline", 0, h.MAX_POINTS), default=0,
-                   metavar="N",
-                   help="include N centerline points (s, x, y, z in nm) in the output, "
-                        f"at most {h.MAX_POINTS} {h.default_text(0)}")
+    p.add_argument("--centerline", type=_centerline_points, default=0, metavar="N",
+                   help="include N centerline points (s, x, y, z in nm) in the output: 0 "
+                        f"(none) or 2 to {h.MAX_POINTS} {h.default_text(0)}")
     h.add_json(p)
     return p
+
+
+def _centerline_points(text: str) -> int:
+    """--centerline: 0 (no centerline) or 2 to MAX_POINTS points (a line needs two ends)."""
+    n = h.int_type("centerline", 0, h.MAX_POINTS)(text)
+    if n == 1:
+        raise argparse.ArgumentTypeError(
+            f"centerline must be 0 (none) or an integer in [2, {h.MAX_POINTS}], got {text!r}")
+    return n
 
 
 def execute(args: argparse.Namespace) -> int:

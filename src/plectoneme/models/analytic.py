@@ -235,7 +235,7 @@ class WormLikeChain(Model):
 
     name = "wlc"
     specs = COMMON + (ParamSpec("form", 0.0, "", 0.0, 1.0,
-                                "0: Marko-Siggia interpolation, 1: Odijk high-force form"),)
+                                "0: Marko-Siggia interpolation, 1: Odijk high-force form (0 or 1)"),)
 
     @staticmethod
     def relative_extension(force: float, A: float, kT: float, form: int) -> float:
@@ -248,7 +248,10 @@ class WormLikeChain(Model):
     def curve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None) -> HatCurve:
         p, t, force, kT = _setup(self, force, turns, params)
-        form = round(p["form"])
+        if p["form"] not in (0.0, 1.0):  # a switch: 0.5 was rounded to 0 without a word
+            raise ParameterError(f"form must be 0 (Marko-Siggia) or 1 (Odijk) for wlc, got "
+                                 f"{p['form']:g}")
+        form = int(p["form"])
         A = p["bend_modulus"] / kT
         L, Kt = p["length"], p["twist_modulus"]
         x = self.relative_extension(force, A, kT, form)
