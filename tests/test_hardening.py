@@ -135,3 +135,17 @@ def test_wlc_form_is_a_switch_not_rounded(form):
     ms = get_model("wlc").curve(2.0, [0.0], {"form": 0}).extension_nm[0]
     od = get_model("wlc").curve(2.0, [0.0], {"form": 1.0}).extension_nm[0]
     assert ms != od
+
+
+def test_domains_takes_force_as_every_model_does():
+    # a numeric string was accepted by the other models and raised a TypeError in domains
+    a = get_model("domains").curve("2", [0.0, 3.0])
+    b = get_model("domains").curve(2.0, [0.0, 3.0])
+    assert isinstance(a.force, float) and np.array_equal(a.extension_nm, b.extension_nm)
+
+
+@pytest.mark.parametrize("model", ["domains", "marko2007", "wlc"])
+def test_a_bool_is_not_a_parameter_value(model):
+    # float(True) is 1: length=True was read as a 1-nm molecule
+    with pytest.raises(ParameterError, match="length must be a number, got True"):
+        get_model(model).curve(2.0, [0.0], {"length": True})

@@ -31,6 +31,8 @@ class ParamSpec:
     description: str
 
     def check(self, value: object) -> float:
+        if isinstance(value, (bool, np.bool_)):  # float(True) is 1: a flag, not a value
+            raise ParameterError(f"{self.name} must be a number, got {value!r}")
         try:
             x = float(value)  # type: ignore[arg-type]
         except (TypeError, ValueError):

@@ -1112,6 +1112,7 @@ class Domains(Model):
     def curve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None) -> HatCurve:
         t = np.asarray(turns, dtype=float)
+        force = check_positive("force", force, "pN")  # "2" and numpy scalars, as in every model
         r = dict(self.solve(force, t, params, with_division=False, states=False))
         _mark_out_of_range(r, t, force, self.resolve(params)["bend_modulus"])
         sign = np.where(t < 0, -1.0, 1.0)
