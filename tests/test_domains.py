@@ -446,3 +446,28 @@ def test_neck_option():
         {"segment_length": 3.0, "confinement": 0.580, "loop_free_energy": -1.54}).transition()
     assert s["buckling_turns"] == pytest.approx(7.19, abs=0.01)
     assert s["jump_nm"] == pytest.approx(53.3, abs=0.5)
+
+
+def test_states_fade_out_at_the_torque_edge_continuously():
+    """Eq. (D2c): at 0.5 pN, Kb = 208.28, Kt near 536.6 the straight state (P ~ 1e-3) reaches
+    the end of its torque range between 4 and 4.25 turns.  Cut off at the last table node,
+    it dropped out between Kt = 536.63 and 536.64 pN nm^2 at 4.25 turns: the extension
+    jumped by 0.106 nm (the smooth change is 0.002) and a fit of the 0.5 pN simulation
+    stopped there with a Kt 'error' of 0.0006 pN nm^2.  With the window the curve is
+    continuous in the parameters, also where the window is acting."""
+    m = get_model("domains")
+    t = np.arange(4.0, 4.5001, 0.01)
+    prm = {"bend_modulus": 208.28}
+
+    def run(kt: float) -> dict[str, np.ndarray]:
+        return D.solve(m.domain_params(0.5, {**prm, "twist_modulus": kt}), t, states=False)
+
+    runs = [run(kt) for kt in (536.62, 536.63, 536.64)]
+    assert np.any(runs[1]["p_edge"] > 1e-4)          # the window acts at some of these points
+    d1 = runs[1]["extension_nm"] - runs[0]["extension_nm"]
+    d2 = runs[2]["extension_nm"] - runs[1]["extension_nm"]
+    assert np.max(np.abs(d1)) < 0.01 and np.max(np.abs(d2)) < 0.01
+    assert np.max(np.abs(d2 - d1)) < 1e-3              # smooth, not only small
+    # far from the edge the window does nothing
+    r = D.solve(m.domain_params(2.0, {}), np.array([0.0, 5.0, 7.25, 10.0]), states=False)
+    assert np.all(r["p_edge"] < 1e-12)

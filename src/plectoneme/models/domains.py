@@ -112,6 +112,19 @@ TAU_STEP_KT = 0.036
 #: (D2b) term near buckling at 1 pN, growing as the torque step shrank); the clamped cubic
 #: spline in m (twisted_wlc._twist_from, C2) removed that
 FORCE_EPS = 0.01
+#: every state's weight is faded to zero over the last EDGE_STEPS torque steps of its range
+#: [0, tau_edge], tau_edge = (the stretched state's limit, continuous in F and Kb) - one
+#: torque step (so below the last node at any parameters): a window ln s = -x^2 / (1 - x),
+#: x = (tau* - tau_edge) / w + 1 in (0, 1), w = EDGE_STEPS TAU_STEP_KT kT (0.3 pN nm at
+#: 300 K), on the weights only (eq. D2c, docs/models.md).  Cut off at the last node, a
+#: state's weight fell from its value to zero when the node count changed with a
+#: parameter: at 0.5 pN, 4.25 turns, Kt = 536.63 -> 536.64 pN nm^2 the straight state (P =
+#: 0.0011) dropped out, the extension jumped by 0.11 nm and a fit stopped there with a
+#: 0.0006 pN nm^2 "error" on Kt.  (A fade over the last 10% of the range, with its
+#: derivatives in the states' extensions, moved the thick superhelix's curves (d = 8 nm,
+#: 2 pN, whose plateau torque is near the limit) by up to 8 nm: a regulator that large is
+#: not a regulator.)
+EDGE_STEPS = 2.0
 N_LP = 40
 MAX_DOMAINS = 12
 #: states whose probability stays below this at every point are dropped after Z is summed
@@ -572,6 +585,9 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
     if p.stretched == "exact":
         # beyond it the ground state of W1 leaves its well (twisted_wlc.max_torque)
         tau_max = min(tau_max, max_torque(F, Kb, kT))
+    # where every state's weight has faded to zero (EDGE_STEPS, eq. D2c): continuous in
+    # the parameters, and below the last node
+    tau_edge = tau_max - TAU_STEP_KT * kT
     if tau_nodes is None:
         step = TAU_STEP_KT * kT
         tau = step * np.arange(math.floor(tau_max / step * (1.0 + 1e-12)) + 1)
@@ -625,7 +641,7 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
         "aF": aF, "bF": bF, "cF": cF, "dzeta_dF": dzeta_dF, "zeta_s": zeta_s,
         "radius": r_p, "alpha": a_p, "loop_length": ell, "f_s": f_s, "f_p": f_p,
         "w_s": w_s, "w_p": w_p, "w_loop": loop["writhe"], "w_end": w_end,
-        "dlength_dtau": loop["dlength_dtau"],
+        "dlength_dtau": loop["dlength_dtau"], "tau_edge": tau_edge,
     }
 
 
@@ -815,6 +831,8 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     M = Lk.shape[1]
     U = target.size
 
+    dx_dtau = 1.0 / (EDGE_STEPS * dtau)  # the fade's x per torque (eq. D2c)
+
     def weights(lo: int, hi: int) -> tuple[np.ndarray, ...]:
         """Eq. (D2) at the states lo:hi: each state's tau* at every point (node jj, frac,
         ts), whether it has a solution there (inside), d ln(dLk/dtau)/dLk and ln weight."""
@@ -868,9 +886,16 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         dlnchi = np.where(inside, d1_tau / np.where(pos, d1, 1.0), 0.0)
         dlnd1 = dlnchi * dtau / np.where(rising, dLk, np.inf)
         d1 = np.where(inside, np.maximum(d1, 1e-12), 1.0)
-        G = Fs + TWO_PI * ts * target[None, :] + 0.5 * kT * np.log(d1)
+        # eq. (D2c): the weight fades to zero at tau_edge (EDGE_STEPS)
+        x = (ts - T["tau_edge"]) * dx_dtau + 1.0
+        inside = inside & (x < 1.0)
+        xs = np.where(inside, np.clip(x, 0.0, None), 0.0)
+        ln_s = -xs * xs / (1.0 - xs)
+        G = Fs + TWO_PI * ts * target[None, :] + 0.5 * kT * np.log(d1) - kT * ln_s
         lw = np.where(inside, lnW[lo:hi, None] - G / kT, -np.inf)
-        return jj, frac, inside, ts, dlnd1, d1, dlnchi, lw
+        # d ln s / dx (< 0 inside the fade: p_edge)
+        dlns = -xs * (2.0 - xs) / (1.0 - xs) ** 2
+        return jj, frac, inside, ts, dlnd1, d1, dlnchi, dlns, lw  # lw last: g[-1] below
 
     # the states are ordered by n; blocks of n beyond the weight's peak fall off
     # geometrically (each further domain pays its end loop), so the blocks are taken in
@@ -902,7 +927,8 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         # the blocks the geometric fall-off needs to get below PRUNE, and one to check
         take = (max(math.ceil((ln_prune - b1) / (b1 - b2)), 0) + 2
                 if math.isfinite(b1) and math.isfinite(b2) and b1 < b2 else 1)
-    jj, frac, inside, ts, dlnd1, chi, dlnchi, lw = (np.concatenate(v) for v in zip(*groups))
+    jj, frac, inside, ts, dlnd1, chi, dlnchi, dlns, lw = (np.concatenate(v)
+                                                          for v in zip(*groups))
     rows_used = lw.shape[0]
     n, Lp = n_all[:rows_used], Lp_all[:rows_used]
     lfree, cell_lo, cell_hi = lfree[:rows_used], cell_lo[:rows_used], cell_hi[:rows_used]
@@ -931,10 +957,13 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     keep = P.max(axis=1) > PRUNE
     P, frac, jj, inside, ts = P[keep], frac[keep], jj[keep], inside[keep], ts[keep]
     dlnd1, chi, dlnchi = dlnd1[keep], chi[keep], dlnchi[keep]
+    dlns = dlns[keep]
     n, Lp, lfree, cell_lo, cell_hi = n[keep], Lp[keep], lfree[keep], cell_lo[keep], cell_hi[keep]
     nn, LL = n[:, None], Lp[:, None]
     # state torque (1/2pi) dG/dLk: tau* + (kT/4 pi) d ln(dLk/dtau)/dLk, i.e.
     # tau* + (kT/4 pi) Lk''/Lk'^2 with the derivatives of the tables' interpolants
+    # (the fade of eq. D2c is a window on the weights, as the hard cut at the last node
+    # was: the states' torques and extensions do not carry its derivatives)
     torque_state = np.where(inside, ts + kT / (2.0 * TWO_PI) * dlnd1, 0.0)
     # per-state extension (-dF_tau/dF at tau*) and its thermal variance kT d ext / dF
     ell_s = lin(T["loop_length"])
@@ -993,6 +1022,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         "ok": ok, **division,
         "free_lambdas": np.where(ok, (P * lfree[:, None]).sum(axis=0) / lam, nan),
         "p_max_domains": np.where(ok, (P * (n[:, None] >= MAX_DOMAINS)).sum(axis=0), nan),
+        "p_edge": np.where(ok, (P * (dlns < 0.0)).sum(axis=0), nan),
     }
     if states:  # for distributions
         out.update({"_P": P, "_ext_state": ext_s, "_var_state": var_in, "_n": n, "_Lp": Lp,
