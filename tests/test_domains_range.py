@@ -152,3 +152,31 @@ def test_summaries_converged_in_the_torque_step(monkeypatch):
     assert out[1]["jump_nm"] == pytest.approx(out[0]["jump_nm"], abs=0.05)
     assert out[1]["torque_overshoot_pNnm"] == pytest.approx(out[0]["torque_overshoot_pNnm"], abs=5e-3)
     assert out[1]["buckling_turns"] == pytest.approx(out[0]["buckling_turns"], abs=2e-3)
+
+
+def test_no_solution_warning_counts_each_point_once(model):
+    # before, the points capped at MAX_DOMAINS were also counted as "need a torque beyond the
+    # stretched state's range" (7 + 1 + 7 for 8 NaN points at loop_free_energy -40 kT)
+    import re
+    t = np.arange(0.0, 20.01, 1.0)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", PlectonemeWarning)
+        c = model.curve(2.0, t, {"loop_free_energy": -40.0})
+    msg = " ".join(str(w.message) for w in caught if "no-solution" in str(w.message))
+    counts = [int(k) for k in re.findall(r"(\d+) point\(s\)", msg)]
+    assert sum(counts) == int(np.isnan(c.extension_nm).sum()) > 0
+
+
+def test_summary_reason_says_why_there_is_no_buckling(model):
+    from plectoneme.curves import grid_summary
+    # a grid that stops before buckling: not "the model has no buckling"
+    _, why = grid_summary(model.curve(2.0, [0.0, 1.0, 2.0, 3.0]), 750.0)
+    assert why["buckling_turns"] == "no buckled point on the grid of 0 to 3 turns"
+    # a superhelix too costly to be detected before the range ends (d = 20 nm)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlectonemeWarning)
+        c = model.curve(2.0, np.arange(0.0, 20.01, 1.0), {"diameter": 20.0})
+    _, why = grid_summary(c, 750.0)
+    assert why["buckling_turns"].startswith("no buckled point before the model's range ends")
+    _, why = grid_summary(get_model("wlc").curve(2.0, [0.0, 1.0, 2.0]), 750.0)
+    assert why["buckling_turns"] == "the model has no buckling"

@@ -273,6 +273,9 @@ TRANSITION_QUANTITIES = ("ext0_nm", "buckling_turns", "jump_nm", "post_buckling_
 
 #: fewest points a post-buckling slope is fitted through before it is reported
 MIN_SLOPE_POINTS = 3
+#: the models whose curves are straight at every turns (grid_summary's reason: "the model
+#: has no buckling"; for the others a straight curve is "no buckled point on the grid")
+NO_BUCKLING_MODELS: frozenset[str] = frozenset({"wlc", "moroz-nelson"})
 
 SUMMARY_KEYS: tuple[str, ...] = ("buckling_turns", "jump_nm", "post_buckling_slope_nm_per_turn",
                                  "plateau_torque_pNnm")
@@ -293,8 +296,18 @@ def grid_summary(curve: HatCurve, length: float) -> tuple[dict[str, float], dict
     t = np.asarray(curve.turns, dtype=float)
     tb = values["buckling_turns"]
     if not math.isfinite(tb):
-        why = ("the model has no buckling" if not np.any(curve.buckled)
-               else "no buckling point found")
+        nosol = [x for x, st in zip(np.asarray(curve.turns, float), curve.state)
+                 if st == "no-solution"]
+        if np.any(curve.buckled):
+            why = "no buckling point found"
+        elif nosol:  # e.g. domains with a superhelix too costly to be detected before its range ends
+            why = (f"no buckled point before the model's range ends: no solution at "
+                   f"{len(nosol)} point(s) from {min(abs(x) for x in nosol):g} turns")
+        elif all(st == "straight" for st in curve.state) and curve.model in NO_BUCKLING_MODELS:
+            why = "the model has no buckling"
+        else:
+            why = (f"no buckled point on the grid of {float(np.min(t)):g} to "
+                   f"{float(np.max(t)):g} turns")
         for k in SUMMARY_KEYS:
             if not math.isfinite(values[k]):
                 reasons[k] = why

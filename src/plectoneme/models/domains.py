@@ -1171,6 +1171,7 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
     from ..errors import PlectonemeWarning
 
     lam = math.sqrt(bend_modulus / force)
+    nosol = ~r["ok"]  # no state has a solution: the torque is beyond the range
     short = r["ok"] & ~(r["free_lambdas"] >= MIN_FREE_LAMBDAS)
     capped = r["ok"] & ~short & ~(r["p_max_domains"] <= MAX_DOMAINS_WEIGHT)
     short = short | capped
@@ -1193,7 +1194,6 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
                      f"leave less than {MIN_FREE_LAMBDAS:g} lambda = "
                      f"{MIN_FREE_LAMBDAS * lam:.0f} nm of stretched chain between the domains "
                      "(the molecule is too short for this force, or nearly all plectoneme)")
-    nosol = bad & ~short
     if nosol.any():
         parts.append(f"{int(nosol.sum())} point(s) from {float(np.min(np.abs(t[nosol]))):g} turns "
                      "need a torque beyond the stretched state's range (twisted_wlc.max_torque; "
