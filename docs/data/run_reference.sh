@@ -64,3 +64,8 @@ plectoneme simulate --force 2 --length 3000 --turns 0 12 20 23 24 24.5 25 25.5 2
 # points across the transition at 2x the main ladder's moves; collect.py --base docs/data
 # merges it onto the main ladder's rows of the tables:
 plectoneme simulate --force 2 --length 3000 --turns 24 24.5 25 25.5 26 --steps 12000000 --equilibrate 3000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F2_L3000_transition > $RUNS/F2_L3000_transition.log 2>&1
+# F2_L3000_plateau (third session of 2026-12-18, 14:51-15:55 UTC on both cores): 6 points over
+# the 3000-nm post-buckling window (26.1-31.1 turns, where the later buckling of the 2x
+# transition ladder had left only the 27- and 29-turn points), the main ladder's moves;
+# merged by collect.py --base docs/data (the "_plateau" ladder wins its turns)
+plectoneme simulate --force 2 --length 3000 --turns 26.5 27.5 28 28.5 30 31 --steps 6000000 --equilibrate 1600000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F2_L3000_plateau > $RUNS/F2_L3000_plateau.log 2>&1
