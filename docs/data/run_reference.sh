@@ -69,3 +69,7 @@ plectoneme simulate --force 2 --length 3000 --turns 24 24.5 25 25.5 26 --steps 1
 # transition ladder had left only the 27- and 29-turn points), the main ladder's moves;
 # merged by collect.py --base docs/data (the "_plateau" ladder wins its turns)
 plectoneme simulate --force 2 --length 3000 --turns 26.5 27.5 28 28.5 30 31 --steps 6000000 --equilibrate 1600000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F2_L3000_plateau > $RUNS/F2_L3000_plateau.log 2>&1
+# F2_L3000_plateau_long (third session of 2026-12-18, 16:05-16:44 UTC): the two points of
+# that ladder whose chains disagreed most (26.5 turns: P(buckled) 0.80 / 1.00 / 0.59 / 0.16),
+# 2x its moves, seed 2028; collect.py applies it after "_plateau" (unknown suffixes come last)
+plectoneme simulate --force 2 --length 3000 --turns 26.5 27.5 --steps 12000000 --equilibrate 3000000 --chains 4 --seed 2028 --workers 2 --no-progress --out $RUNS/F2_L3000_plateau_long > $RUNS/F2_L3000_plateau_long.log 2>&1
