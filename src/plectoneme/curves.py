@@ -296,8 +296,7 @@ def grid_summary(curve: HatCurve, length: float) -> tuple[dict[str, float], dict
     t = np.asarray(curve.turns, dtype=float)
     tb = values["buckling_turns"]
     if not math.isfinite(tb):
-        nosol = [x for x, st in zip(np.asarray(curve.turns, float), curve.state)
-                 if st == "no-solution"]
+        nosol = [x for x, st in zip(t, curve.state) if st == "no-solution"]
         if np.any(curve.buckled):
             why = "no buckling point found"
         elif nosol:  # e.g. domains with a superhelix too costly to be detected before its range ends

@@ -893,9 +893,8 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         ln_s = -xs * xs / (1.0 - xs)
         G = Fs + TWO_PI * ts * target[None, :] + 0.5 * kT * np.log(d1) - kT * ln_s
         lw = np.where(inside, lnW[lo:hi, None] - G / kT, -np.inf)
-        # d ln s / dx (< 0 inside the fade: p_edge)
-        dlns = -xs * (2.0 - xs) / (1.0 - xs) ** 2
-        return jj, frac, inside, ts, dlnd1, d1, dlnchi, dlns, lw  # lw last: g[-1] below
+        fading = xs > 0.0  # inside the fade (p_edge)
+        return jj, frac, inside, ts, dlnd1, d1, dlnchi, fading, lw  # lw last: g[-1] below
 
     # the states are ordered by n; blocks of n beyond the weight's peak fall off
     # geometrically (each further domain pays its end loop), so the blocks are taken in
@@ -927,8 +926,8 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         # the blocks the geometric fall-off needs to get below PRUNE, and one to check
         take = (max(math.ceil((ln_prune - b1) / (b1 - b2)), 0) + 2
                 if math.isfinite(b1) and math.isfinite(b2) and b1 < b2 else 1)
-    jj, frac, inside, ts, dlnd1, chi, dlnchi, dlns, lw = (np.concatenate(v)
-                                                          for v in zip(*groups))
+    jj, frac, inside, ts, dlnd1, chi, dlnchi, fading, lw = (np.concatenate(v)
+                                                            for v in zip(*groups))
     rows_used = lw.shape[0]
     n, Lp = n_all[:rows_used], Lp_all[:rows_used]
     lfree, cell_lo, cell_hi = lfree[:rows_used], cell_lo[:rows_used], cell_hi[:rows_used]
@@ -957,7 +956,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     keep = P.max(axis=1) > PRUNE
     P, frac, jj, inside, ts = P[keep], frac[keep], jj[keep], inside[keep], ts[keep]
     dlnd1, chi, dlnchi = dlnd1[keep], chi[keep], dlnchi[keep]
-    dlns = dlns[keep]
+    fading = fading[keep]
     n, Lp, lfree, cell_lo, cell_hi = n[keep], Lp[keep], lfree[keep], cell_lo[keep], cell_hi[keep]
     nn, LL = n[:, None], Lp[:, None]
     # state torque (1/2pi) dG/dLk: tau* + (kT/4 pi) d ln(dLk/dtau)/dLk, i.e.
@@ -1022,7 +1021,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         "ok": ok, **division,
         "free_lambdas": np.where(ok, (P * lfree[:, None]).sum(axis=0) / lam, nan),
         "p_max_domains": np.where(ok, (P * (n[:, None] >= MAX_DOMAINS)).sum(axis=0), nan),
-        "p_edge": np.where(ok, (P * (dlns < 0.0)).sum(axis=0), nan),
+        "p_edge": np.where(ok, (P * fading).sum(axis=0), nan),
     }
     if states:  # for distributions
         out.update({"_P": P, "_ext_state": ext_s, "_var_state": var_in, "_n": n, "_Lp": Lp,
