@@ -74,7 +74,8 @@ def time_to_sem(target: float, equilibrate: int, slice_chunks: int, max_moves: i
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter,
+                                 allow_abbrev=False)
     ap.add_argument("--json", default=None, help="write results to this JSON file")
     ap.add_argument("--target-sem", type=float, default=5.0, help="target SEM of z (nm)")
     ap.add_argument("--quick", action="store_true", help="short move-rate runs only")

@@ -80,7 +80,8 @@ def time_to_target(turns: float, target: float, chains: int, equilibrate: int, s
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawTextHelpFormatter)
+                                 formatter_class=argparse.RawTextHelpFormatter,
+                                 allow_abbrev=False)
     ap.add_argument("--json", default=None)
     ap.add_argument("--chains", type=int, default=4)
     ap.add_argument("--quick", action="store_true", help="loose targets, short")

@@ -26,7 +26,7 @@ MC_MODULI = {"bend_modulus": 205.0, "twist_modulus": 431.0}
 
 
 def main(argv: list[str] | None = None) -> dict[str, dict[str, float]]:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("--out", type=Path, default=Path("."), help="directory for the PNG")
     args = ap.parse_args(argv)
 

@@ -136,3 +136,25 @@ def test_negative_torque_mirror():
     a = solve_buckled(1.0, 12.0, 200.0, MOD)
     b = solve_buckled(1.0, -12.0, 200.0, MOD)
     assert a.zeta == b.zeta and b.torque == -12.0
+
+
+@pytest.mark.parametrize("force,branch", [(1e-6, 1), (1e-3, 1), (0.05, 1), (0.3, 2)])
+def test_paper_reading_below_the_branch_names_force_and_length_with_their_ranges(force, branch):
+    """L / (2 lambda) > (2n-1) pi/2 binds force and length: the message gives both bounds
+    (it said "length: ..." even when the force was the one too small)."""
+    L, j = 200.0, 2 * branch - 1
+    f_min = MOD.bend_modulus * (j * math.pi / L) ** 2
+    l_min = j * math.pi * math.sqrt(MOD.bend_modulus / force)
+    with pytest.raises(ParameterError) as info:
+        solve_buckled(force, 0.1, L, MOD, branch, "paper")
+    msg = str(info.value)
+    assert not msg.startswith("length:")
+    assert msg.startswith("force must be > ") and " pN at length 200 nm, or length > " in msg
+    f_bound = float(msg.split("force must be > ")[1].split(" pN")[0])
+    bound = float(msg.split("or length > ")[1].split(" nm")[0])
+    # the bounds shown are rounded up (6 digits): never below the true ones
+    assert f_min <= f_bound <= f_min * (1 + 1e-5) and l_min <= bound <= l_min * (1 + 1e-5)
+    assert f"branch {branch}" in msg and f"got force {force!r} pN" in msg
+    # just above both bounds the rod has a solution
+    assert solve_buckled(f_bound * 1.001, 0.0, L, MOD, branch, "paper").zeta < 1.0
+    assert solve_buckled(force, 0.0, bound * 1.001, MOD, branch, "paper").zeta < 1.0

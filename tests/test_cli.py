@@ -654,6 +654,73 @@ def test_fit_ci_and_emcee_are_wired(tmp_path, capsys):
     assert rc == 2 and "emcee must be an integer in [10, 1e+06]" in one_error_line(err)
 
 
+def test_fit_ci_range_is_explicit(tmp_path, capsys):
+    """--ci takes numbers of standard deviations in [0.1, 5]; 1e-300 was accepted (an
+    interval of zero width) and values below 1 were computed as probabilities by lmfit."""
+    from plectoneme.fitting import simulate_hat_data, write_hat_data
+
+    d = simulate_hat_data("marko2007", [1.0, 2.0], np.linspace(0, 20, 25), {}, noise_nm=2.0,
+                          seed=3)
+    write_hat_data(d, tmp_path / "d.csv")
+    for bad in ("1e-300", "0", "0.05", "5.5", "nan", "inf", "-1"):
+        rc, out, err = run(capsys, "fit", tmp_path / "d.csv", "--ci", bad)
+        line = one_error_line(err, "argument --ci", "[0.1, 5]", repr(bad))
+        assert rc == 2 and out == "" and "not a probability" in line
+    rc, out, _ = run(capsys, "fit", tmp_path / "d.csv", "--ci", "0.1", "0.5", "5", "--json")
+    ci = json.loads(out)["confidence_intervals"]["bend_modulus"]
+    assert rc == 0 and [r["sigma"] for r in ci] == [0.1, 0.5, 5.0]
+    assert all(r["lower"] is not None and r["upper"] is not None for r in ci[:2])
+    assert "in [0.1, 5]" in " ".join(subparsers()["fit"].format_help().split())
+
+
+def test_fit_passes_the_models_range_error_on(tmp_path, capsys):
+    """A force the model refuses at the starting values: the model's own message, one
+    line, exit 2 (it was a fit without success that said only 'no model solution')."""
+    from plectoneme.fitting import HatData, simulate_hat_data, write_hat_data
+
+    good = simulate_hat_data("marko2007", [2.0], np.linspace(0.0, 10.0, 11), {}, noise_nm=1.0)
+    data = HatData.from_arrays(np.concatenate([good.force_pN, [0.01, 0.01]]),
+                               np.concatenate([good.turns, [0.0, 1.0]]),
+                               np.concatenate([good.extension_nm, [300.0, 300.0]]), 1.0)
+    write_hat_data(data, tmp_path / "d.csv")
+    for extra in ([], ["--json"]):
+        rc, out, err = run(capsys, "fit", tmp_path / "d.csv", *extra)
+        assert rc == 2 and out == ""
+        one_error_line(err, "model marko2007 refuses", "F = 0.01 pN (data rows 12, 13)",
+                       "force must be > 0.08", "pN for marko2007")
+    rc, _, err = run(capsys, "fit", tmp_path / "d.csv", "--fix", "temperature=0", "--free",
+                     "bend_modulus")
+    assert rc == 2
+    one_error_line(err, "temperature must be in [0.001, 1000] K, got 0.0 (at every force)")
+
+
+def test_fit_text_and_json_report_the_same_reduced_chi_square(tmp_path, capsys):
+    """One quantity, chi^2 / (N - k), N the residuals (rows, twice with --use-torque), k
+    the free parameters; the help says so."""
+    from plectoneme.fitting import simulate_hat_data, write_hat_data
+
+    d = simulate_hat_data("marko2007", [1.0, 2.0], np.linspace(0, 20, 25), {}, noise_nm=2.0,
+                          seed=3, torque_noise_pNnm=0.5)
+    write_hat_data(d, tmp_path / "d.csv")
+    argv = ["fit", tmp_path / "d.csv", "--use-torque", "--torque-err", "0.5", "--free",
+            "bend_modulus,twist_modulus,turns_offset"]
+    rc, text, _ = run(capsys, *argv)
+    assert rc == 0
+    stats = {k.strip(): v.strip() for k, _, v in
+             (line.partition("=") for line in text.splitlines() if " = " in line)}
+    rc, out, _ = run(capsys, *argv, "--json")
+    j = json.loads(out)
+    assert j["n_points"] == 2 * j["n_rows"] == 100 and j["n_free"] == 3
+    assert j["reduced_chi2"] == pytest.approx(j["chi2"] / (j["n_points"] - j["n_free"]),
+                                              rel=1e-12)
+    assert int(stats["# data points"]) == j["n_points"]
+    assert int(stats["# variables"]) == j["n_free"]
+    assert float(stats["reduced chi-square"]) == pytest.approx(j["reduced_chi2"], rel=1e-5)
+    assert float(stats["chi-square"]) == pytest.approx(j["chi2"], rel=1e-5)
+    help_text = " ".join(subparsers()["fit"].format_help().split())
+    assert "chi^2 / (N - k)" in help_text
+
+
 def test_curve_csv_round_trips_into_fit(tmp_path, capsys):
     """curve --csv writes no-solution points empty; fit skips them with a note."""
     rc, _, _ = run(capsys, "curve", "--model", "purohit2008", "--force", "1", "--turns", "0:30:1",
@@ -697,3 +764,34 @@ def test_trap_consistency_warning_is_one_line_not_a_python_warning(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("plectoneme: warning:")
     assert "torque" in err[0] and "Warning:" not in err[0]
+
+
+# ----------------------------------------------------------------- no abbreviated options
+
+def test_every_parser_refuses_abbreviated_long_options():
+    """allow_abbrev=False everywhere: '--forc 2' was read as '--force 2', so adding an
+    option could silently change what a script's abbreviation meant."""
+    from plectoneme.fit_cli import add_fit_parser
+    from plectoneme.simulation.cli import add_simulate_parser
+
+    assert build_parser().allow_abbrev is False
+    assert all(p.allow_abbrev is False for p in subparsers().values())
+    plain = argparse.ArgumentParser()  # the shims add their subcommand to any parser
+    sub = plain.add_subparsers()
+    assert add_simulate_parser(sub).allow_abbrev is False
+    assert add_fit_parser(sub).allow_abbrev is False
+
+
+@pytest.mark.parametrize("argv,bad,full", [
+    (["buckled", "--forc", "1", "--torque", "15", "--length", "200"], "--forc", "--force"),
+    (["buckled", "--force", "1", "--torq", "15", "--length", "200", "--js"], "--torq",
+     "--torque"),
+    (["curve", "--force", "1", "--turns", "0:2:1", "--mod", "wlc"], "--mod", "--model"),
+    (["curve", "--force", "1", "--turns", "0:2:1", "--bend=200"], "--bend", "--bend-modulus"),
+    (["--vers"], "--vers", "--version"),
+])
+def test_an_abbreviation_is_refused_with_the_full_name(capsys, argv, bad, full):
+    rc, out, err = run(capsys, *argv)
+    assert rc == 2 and out == ""
+    one_error_line(err, f"unrecognized arguments: {bad}", f"did you mean {full}",
+                   "written in full")

@@ -92,3 +92,24 @@ def test_figure_command(tmp_path, capsys):
     assert rc == 0 and (tmp_path / "figure2.png").exists() and (tmp_path / "figure2.csv").exists()
     rc, _, err = run(capsys, "figure", "42", "--out", str(tmp_path))
     assert rc == 2 and "figure number" in err
+
+
+def test_figure_csv_writes_missing_values_as_empty_fields(tmp_path):
+    """As every CSV of the package (docs/data-format.md, "Missing values"): a value that is
+    not available is an empty field; the figure CSVs wrote the text 'nan'."""
+    import io
+
+    from plectoneme.data import load_hat_data
+    from plectoneme.figures import figure_5
+
+    res = figure_5(tmp_path, n_turns=41)
+    text = res.csv.read_text()
+    assert "nan" not in text.lower() and "inf" not in text.lower()
+    rows = list(csv.DictReader(io.StringIO(text)))
+    missing = [r for r in rows if r["state"] == "no-solution"]
+    assert missing and all(r["extension_nm"] == r["torque_pNnm"] == r["helix_turns"] == ""
+                           for r in missing)
+    assert all(math.isnan(r["extension_nm"]) for r in res.rows if r["state"] == "no-solution")
+    # the data loader reads empty fields as absent: the no-solution rows are skipped
+    data = load_hat_data(res.csv)
+    assert data.n_points == len(rows) - len(missing)

@@ -613,3 +613,63 @@ def test_repeated_rows_are_said(tmp_path):
     g = tmp_path / "e.csv"
     g.write_text("force_pN,turns,extension_nm\n2,0,600\n2,1,598\n2,2,590\n")
     assert not any("repeat" in n for n in load_hat_data(g).notes)
+
+
+# --------------------------------------------------------------------------------------
+# the model's own range errors reach the user
+# --------------------------------------------------------------------------------------
+
+def _with_low_force_rows() -> HatData:
+    """2 pN hat curve (rows 1-11) and three rows at 0.01 pN, below marko2007's range."""
+    good = simulate_hat_data("marko2007", [2.0], np.linspace(0.0, 10.0, 11), TRUE,
+                             noise_nm=1.0)
+    F = np.concatenate([good.force_pN, np.full(3, 0.01)])
+    t = np.concatenate([good.turns, np.arange(3.0)])
+    e = np.concatenate([good.extension_nm, np.full(3, 300.0)])
+    return HatData.from_arrays(F, t, e, 1.0)
+
+
+def test_force_the_model_refuses_at_the_start_is_refused_in_the_models_words():
+    """It was penalised, and the fit ended unsuccessful saying only 'no model solution'."""
+    with pytest.raises(ParameterError) as info:
+        fit_hat_curves(_with_low_force_rows(), "marko2007")
+    msg = str(info.value)
+    assert "model marko2007 refuses the data at the starting values" in msg
+    assert "F = 0.01 pN (data rows 12, 13, 14): force must be > 0.08" in msg
+    assert "pN for marko2007" in msg and msg.endswith("or leave those rows out")
+
+
+def test_parameters_the_model_refuses_everywhere_say_so_once():
+    data = simulate_hat_data("marko2007", [1.0, 2.0], np.linspace(0.0, 10.0, 11), TRUE,
+                             noise_nm=1.0)
+    with pytest.raises(ParameterError) as info:
+        fit_hat_curves(data, "marko2007", fixed={"temperature": 0.0})
+    msg = str(info.value)
+    assert msg.count("temperature must be in [0.001, 1000] K") == 1
+    assert "(at every force)" in msg and msg.endswith("change the starting or fixed values")
+
+
+def test_refusal_during_the_fit_is_quoted_at_the_best_fit(monkeypatch):
+    """A force the model refuses at the trial values (here: at every evaluation after the
+    start) is penalised; the result says why in the model's words."""
+    from plectoneme.models.analytic import Marko2007
+    from plectoneme.models.base import REGISTRY
+
+    calls = []
+
+    class Refusing(Marko2007):
+        def curve(self, force, turns, params=None):
+            calls.append(force)
+            if force == 1.0 and len(calls) > 2:  # the start: one call per force
+                raise ParameterError("test: 1 pN is out of this model's range now")
+            return super().curve(force, turns, params)
+
+    data = simulate_hat_data("marko2007", [1.0, 2.0], np.linspace(0.0, 10.0, 11), TRUE,
+                             noise_nm=1.0)
+    monkeypatch.setitem(REGISTRY, "marko2007", Refusing)
+    res = fit_hat_curves(data, "marko2007")
+    assert res.n_penalized == 11 and not res.success
+    said = "the model refuses F = 1 pN (data rows 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 ...): " \
+        "test: 1 pN is out of this model's range now"
+    assert said in res.message and any(said in w for w in res.warnings)
+    assert said in res.report()

@@ -156,8 +156,26 @@ def test_profile_interval_of_a_single_parameter(marko):
 def test_ci_arguments_are_checked(marko):
     with pytest.raises(ParameterError, match="ci sigmas"):
         fit_hat_curves(marko, "marko2007", ci=[0.0])
+    # the accepted range is [0.1, 5] sigma: 1e-300 sigma is an interval of zero width
+    for bad in (1e-300, 0.05, 5.5, float("nan"), float("inf"), -1.0):
+        with pytest.raises(ParameterError, match=r"ci sigmas must lie in \[0\.1, 5\]"):
+            fit_hat_curves(marko, "marko2007", ci=[1.0, bad])
     with pytest.raises(ParameterError, match="ci must be"):
         fit_hat_curves(marko, "marko2007", ci="wide")
+
+
+def test_profile_intervals_below_one_sigma(marko):
+    """lmfit reads a sigma below 1 as a probability: 0.5 sigma came back open ([nan, nan]).
+    For a nearly linear fit the 0.5-sigma interval is half the 1-sigma one."""
+    res = fit_hat_curves(marko, "marko2007", ci=[0.5, 1.0])
+    ci = res.confidence_intervals
+    assert ci is not None and set(ci) == {"bend_modulus", "twist_modulus"}
+    assert not any("open" in w for w in res.warnings)
+    for name, (half, one) in ci.items():
+        assert half["sigma"] == 0.5 and half["probability"] == pytest.approx(0.3829, abs=1e-4)
+        assert one["lower"] < half["lower"] < res.values[name] < half["upper"] < one["upper"]
+        assert (half["upper"] - half["lower"]) == pytest.approx(
+            0.5 * (one["upper"] - one["lower"]), rel=0.1)
 
 
 def test_ci_without_errorbars_is_a_warning_not_an_error(marko):

@@ -212,7 +212,7 @@ def torque_range(force: float, length: float, moduli: RodModuli | None = None, b
     2 sqrt(Kb F) for finite L (at z1 -> 1 it tends to 2 sqrt(Kb F) sqrt(1 + (pi (2n-1) lambda / L)^2)).
     """
     moduli, force, length, n, _lam, ell, scale = _setup(force, length, moduli, branch, reading)
-    _check_branch_exists(ell, n, reading)
+    _check_branch_exists(force, length, moduli, ell, n, reading)
     if reading == "paper":
         return TorqueRange(0.0, 2.0 * scale, 1.0)
     # mu(z1) along the exact branch; find its maximum on [-1, 1].
@@ -228,13 +228,39 @@ def torque_range(force: float, length: float, moduli: RodModuli | None = None, b
     return TorqueRange(0.0, -float(res.fun) * scale, float(res.x))
 
 
-def _check_branch_exists(ell: float, n: int, reading: str) -> None:
+def _up(x: float) -> str:
+    """``x`` (> 0) to 6 significant digits, rounded up: a lower bound shown is never below
+    the true one ("> 200" for 200.0003 would suggest that 200.0001 works)."""
+    text = f"{x:.6g}"
+    if float(text) < x:
+        exp = math.floor(math.log10(abs(x))) - 5
+        text = f"{math.ceil(x / 10.0**exp) * 10.0**exp:.6g}"
+    return text
+
+
+def _branch_condition(force: float, length: float, moduli: RodModuli, ell: float, n: int,
+                      reading: str) -> str:
+    """"" when branch n exists, else why not: the message names force and length (the
+    condition binds them together, with the bending modulus) and the range of each."""
     j = 2 * n - 1
-    if reading == "paper" and ell / j <= math.pi / 2:
-        raise NoSolutionError(
-            f"branch {n} needs L / (2 lambda) > (2n-1) pi/2 = {j * math.pi / 2:.6g} "
-            f"(paper reading of eq. 12); here L / (2 lambda) = {ell:.6g}"
-        )
+    if reading != "paper" or ell / j > math.pi / 2:
+        return ""
+    # L / (2 lambda) > (2n - 1) pi / 2 with lambda = sqrt(Kb / F):
+    # F > Kb ((2n - 1) pi / L)^2, equivalently L > (2n - 1) pi lambda
+    f_min = moduli.bend_modulus * (j * math.pi / length) ** 2
+    l_min = j * math.pi * math.sqrt(moduli.bend_modulus / force)
+    return (f"force must be > {_up(f_min)} pN at length {length:g} nm, or length > {_up(l_min)} nm "
+            f"at force {force:g} pN, for branch {n} on the paper reading of eq. (12) (it needs "
+            f"L / (2 lambda) > (2n-1) pi/2 = {j * math.pi / 2:.6g} with lambda = sqrt(Kb / F), "
+            f"Kb = {moduli.bend_modulus:g} pN nm^2; here L / (2 lambda) = {ell:.6g}); got force "
+            f"{force!r} pN, length {length!r} nm")
+
+
+def _check_branch_exists(force: float, length: float, moduli: RodModuli, ell: float, n: int,
+                         reading: str) -> None:
+    why = _branch_condition(force, length, moduli, ell, n, reading)
+    if why:
+        raise NoSolutionError(why)
 
 
 def solve_buckled(force: float, torque: float, length: float, moduli: RodModuli | None = None,
@@ -251,10 +277,13 @@ def solve_buckled(force: float, torque: float, length: float, moduli: RodModuli 
     """
     moduli, force, length, n, _lam, ell, scale = _setup(force, length, moduli, branch, reading)
     torque = check_finite("torque", torque, "pN nm")
-    try:
-        rng = torque_range(force, length, moduli, n, reading)
-    except NoSolutionError as exc:
-        raise ParameterError(f"length: {exc}") from None
+    # bad input, not an equation without solution: the message names force and length,
+    # which the condition binds together (before, it said "length: ..." also when the
+    # force was the one out of range)
+    why = _branch_condition(force, length, moduli, ell, n, reading)
+    if why:
+        raise ParameterError(why)
+    rng = torque_range(force, length, moduli, n, reading)
     M = abs(torque)
     if M > rng.max_torque:
         raise ParameterError(
@@ -291,7 +320,7 @@ def buckled_branch(force: float, length: float, moduli: RodModuli | None = None,
                    reading: str = "exact", n_points: int = 200) -> list[BuckledState]:
     """The whole branch n, parametrised by z1 from -1 to (almost) 1: for Figures 2 and 3."""
     moduli, force, length, n, _lam, ell, scale = _setup(force, length, moduli, branch, reading)
-    _check_branch_exists(ell, n, reading)
+    _check_branch_exists(force, length, moduli, ell, n, reading)
     # cluster points near z1 = 1 where the curves steepen
     t = np.linspace(0.0, 1.0, n_points)
     z1s = -1.0 + 2.0 * np.sin(0.5 * np.pi * t) ** 2

@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from .errors import DataError
+from .outfiles import csv_cell
 
 REQUIRED_COLUMNS: tuple[str, ...] = ("force_pN", "turns", "extension_nm")
 OPTIONAL_COLUMNS: tuple[str, ...] = ("extension_err_nm", "torque_pNnm", "torque_err_pNnm")
@@ -352,7 +353,7 @@ def write_hat_data(data: HatData, path: str | Path) -> None:
         w = csv.writer(fh)
         w.writerow(cols)
         for i in range(data.n_points):
-            w.writerow([repr(float(a[i])) for a in arrays])
+            w.writerow([csv_cell(float(a[i])) for a in arrays])  # NaN: an empty field
 
 
 __all__ = [

@@ -15,7 +15,7 @@ from pathlib import Path
 from .buckled import buckled_branch
 from .errors import ParameterError
 from .kirchhoff import READINGS
-from .outfiles import atomic_path
+from .outfiles import atomic_path, csv_cell
 from .params import RodModuli
 from .plots import NO_SOLUTION_LABEL, TURNS_LABEL, mark_curve_ends
 
@@ -33,11 +33,14 @@ class FigureResult:
 
 
 def _write_csv(path: Path, rows: Sequence[dict[str, float | str]]) -> None:
+    """The rows as CSV: a value that is not available (NaN, e.g. the extension of a state
+    with no model solution) is an empty field, as in every CSV the package writes
+    (:func:`plectoneme.outfiles.csv_cell`; it was the text ``nan``)."""
     with path.open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0].keys()))
         w.writeheader()
         for r in rows:
-            w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()})
+            w.writerow({k: csv_cell(v) for k, v in r.items()})
 
 
 def _pyplot():  # type: ignore[no-untyped-def]

@@ -26,10 +26,15 @@ appended (``torque_err`` in pN nm: one value for every point, or the data's
 Points where the model has no solution (NaN extension, e.g. Moroz-Nelson beyond its
 validity, or a model refusing the trial parameters) get the finite *penalty residual*
 ``penalty = max(1e4, 10 max |r| at the start)`` instead of NaN, so the optimiser sees a
-large but finite cost and backs away; if every point has no solution at the starting
-values the fit is refused (:class:`~plectoneme.errors.NoSolutionError`).  Points still
-penalised at the best fit are counted in ``FitResult.n_penalized`` and make
-``success`` False (chi-square, AIC and the errors are then not meaningful).
+large but finite cost and backs away.  At the starting values every point must be
+inside the model's range: a force whose points the model refuses there (its
+ParameterError, e.g. "force must be > 0.0837 pN for marko2007 ...") refuses the fit with
+a :class:`~plectoneme.errors.ParameterError` that quotes the model's message and names
+the data rows; if every point has no solution at the starting values the fit is refused
+(:class:`~plectoneme.errors.NoSolutionError`).  Points still penalised at the best fit
+are counted in ``FitResult.n_penalized`` and make ``success`` False (chi-square, AIC and
+the errors are then not meaningful); the message and warnings quote what the model said
+about them.
 
 Uncertainties (lmfit's ``scale_covar`` / the inverse of curve_fit's ``absolute_sigma``):
 ``cov = (J^T J)^-1`` with J the Jacobian of the weighted residuals at the best fit,
@@ -43,7 +48,8 @@ affect the residuals, or two are degenerate) the covariance is NaN and the messa
 
 Options beyond the standard errors:
 
-* ``ci=True`` (or a sequence of sigmas): profile-likelihood confidence intervals by
+* ``ci=True`` (or a sequence of sigmas, each a number of standard deviations in
+  [0.1, 5], :data:`CI_SIGMA_RANGE`): profile-likelihood confidence intervals by
   :func:`lmfit.conf_interval` - each parameter is stepped, the others re-fitted, until
   chi-square has risen by the amount that corresponds to the requested probability (a
   chi-square test with one degree of freedom when the errors are known, lmfit's F-test
@@ -58,6 +64,11 @@ ran: reduced chi-square far from 1 with stated errors, singular or near-singular
 covariance, relative errors above 100 %, parameters at a bound, every point at one turns
 value, penalised points, non-convergence, and what the loader skipped.  Numerical
 warnings of numpy/scipy inside the model evaluations are never printed.
+
+Reduced chi-square: ``reduced_chi2 = chi2 / (n_points - n_free)``, with ``n_points`` the
+number of weighted residuals (the data rows, twice that with ``use_torque``) and
+``n_free`` the number of free parameters; the same number in :meth:`FitResult.report`,
+:meth:`FitResult.as_dict` (JSON) and the plot.
 
 Information criteria, as defined by lmfit ("Akaike and Bayesian Information Criteria"):
 ``aic = n ln(chi2 / n) + 2 k`` and ``bic = n ln(chi2 / n) + ln(n) k`` with n the number of
@@ -127,6 +138,10 @@ NEAR_SINGULAR_CONDITION = 1e6
 BOUND_RTOL = 1e-5
 #: default sigmas of the profile-likelihood intervals
 DEFAULT_CI_SIGMAS: tuple[float, ...] = (1.0, 2.0)
+#: the sigmas accepted for them (closed interval): below 0.1 sigma (8 % probability) the
+#: chi-square rise s^2 is lost in the optimiser's tolerance and the "interval" is the best
+#: value; above 5 sigma the probability 1 - 5.7e-7 is too close to 1 for the tests
+CI_SIGMA_RANGE: tuple[float, float] = (0.1, 5.0)
 #: largest emcee run accepted (walkers x steps model evaluations)
 MAX_EMCEE_EVALUATIONS = 2_000_000
 
@@ -320,7 +335,8 @@ class FitResult:
         ``parameters`` holds the free parameters (covariance rows and columns in the order
         of ``free``), each with value, stderr, unit, initial, lower, upper, vary; ``fixed``
         every other parameter.  ``n_points`` is the number of residuals (data rows, twice
-        that with ``use_torque``), ``n_rows`` the data rows.  ``warnings`` is a list of
+        that with ``use_torque``), ``n_rows`` the data rows; ``reduced_chi2`` is
+        ``chi2 / (n_points - n_free)``, as in the text report.  ``warnings`` is a list of
         sentences (empty for a fit without reservations); ``confidence_intervals`` and
         ``posterior`` are None unless requested.
         """
@@ -479,6 +495,12 @@ def _check_data_weights(data: HatData) -> None:
                                  "stay finite)")
 
 
+def _rows_text(rows: np.ndarray, most: int = 10) -> str:
+    """Data rows for a message: ``3, 4, 5`` (at most ``most``, then ``...``)."""
+    shown = ", ".join(str(int(r)) for r in rows[:most])
+    return shown + (" ..." if len(rows) > most else "")
+
+
 class _Problem:
     """The weighted residuals of one fit, with the no-solution penalty."""
 
@@ -489,24 +511,45 @@ class _Problem:
         self.err, self.torque_err = err, torque_err
         self.groups = data.groups()
         self.model_names = [s.name for s in m.specs]
-        self.failures: list[str] = []
+        #: the forces whose curve the model refused at the last evaluation: force ->
+        #: (the exception, the data rows of that force); their points are penalised
+        self.refused: dict[float, tuple[Exception, np.ndarray]] = {}
         self.penalty = math.inf
+
+    def refusals(self) -> list[str]:
+        """The model's own messages for the forces it refused at the last evaluation, one
+        per distinct message, each with its forces and data rows ("at every force" when
+        it refused them all)."""
+        by_text: dict[str, list[float]] = {}
+        for F, (exc, _) in self.refused.items():
+            by_text.setdefault(str(exc), []).append(F)
+        out = []
+        for text, forces in by_text.items():
+            if len(forces) == len(self.groups):
+                out.append(f"{text} (at every force)")
+                continue
+            rows = np.concatenate([self.refused[F][1] for F in forces])
+            where = ", ".join(f"{F:g}" for F in forces)
+            out.append(f"F = {where} pN (data rows {_rows_text(rows)}): {text}")
+        return out
 
     def raw(self, p: Mapping[str, float]) -> np.ndarray:
         data = self.data
         mp = {n: p[n] for n in self.model_names}
         ext = np.full(data.n_points, np.nan)
         tor = np.full(data.n_points, np.nan)
+        refused: dict[float, tuple[Exception, np.ndarray]] = {}
         for F, idx in self.groups:
             try:
                 with np.errstate(all="ignore"), warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     c = self.m.curve(F, data.turns[idx] - p["turns_offset"], mp)
             except (PlectonemeError, ArithmeticError, ValueError) as exc:
-                self.failures[:] = [f"F = {F:g} pN: {exc}"]
+                refused[F] = (exc, data.rows[idx])
                 continue
             ext[idx] = c.extension_nm
             tor[idx] = c.torque_pNnm
+        self.refused = refused
         with np.errstate(all="ignore"):
             r = (ext + p["extension_offset"] - data.extension_nm) / self.err
             if self.torque_err is not None:
@@ -548,8 +591,10 @@ def fit_hat_curves(data: HatData, model: str = "marko2007",
     every residual has a stated error), True or False.  ``ci``: True (1 and 2 sigma) or
     the sigmas of profile-likelihood intervals (:func:`confidence_intervals`).
     ``emcee``: number of steps of a posterior sample (:func:`sample_posterior`, options
-    in ``emcee_options``).  Raises ParameterError for bad arguments, NoSolutionError when
-    the model has no solution for any point at the starting values.
+    in ``emcee_options``).  Raises ParameterError for bad arguments, also when the model
+    refuses the points of some force at the starting (and fixed) values (the message
+    quotes the model's), and NoSolutionError when the model has no solution for any point
+    at the starting values.
     """
     if not isinstance(data, HatData):
         raise ParameterError("data must be a HatData (see load_hat_data), got "
@@ -638,11 +683,21 @@ def fit_hat_curves(data: HatData, model: str = "marko2007",
     ub = np.array([specs[n].upper for n in free_names], dtype=float)
     r0 = prob.raw_x(x0)
     ok0 = np.isfinite(r0)
+    start = ", ".join(f"{n} = {v:g}" for n, v in zip(free_names, x0.tolist()))
+    out_of_range = {F: v for F, v in prob.refused.items() if isinstance(v[0], ParameterError)}
+    if out_of_range:
+        # the model refuses these forces' points at the starting and fixed values: that is
+        # bad input, said in the model's own words (penalised, it used to end in a fit
+        # without success that said only "no model solution")
+        prob.refused = out_of_range
+        rows_too = "" if len(out_of_range) == len(prob.groups) else ", or leave those rows out"
+        raise ParameterError(f"model {model} refuses the data at the starting values ({start}) "
+                             f"and the fixed ones: {'; '.join(prob.refusals())}; change the "
+                             f"starting or fixed values{rows_too}")
     if not ok0.any():
-        why = f" ({prob.failures[-1]})" if prob.failures else ""
+        why = f" ({'; '.join(prob.refusals())})" if prob.refused else ""
         raise NoSolutionError(f"model {model} has no solution for any data point at the starting "
-                              f"values {dict(zip(free_names, x0.tolist()))}{why}; change the "
-                              "starting or fixed values")
+                              f"values ({start}){why}; change the starting or fixed values")
     prob.penalty = max(MIN_PENALTY, 10.0 * float(np.max(np.abs(r0[ok0]))))
 
     import lmfit
@@ -683,9 +738,11 @@ def fit_hat_curves(data: HatData, model: str = "marko2007",
         rows = data.rows[np.flatnonzero(penalized[:data.n_points] |
                                         (penalized[data.n_points:] if use_torque else False))]
         shown = ", ".join(str(int(r)) for r in rows[:10]) + (" ..." if rows.size > 10 else "")
+        said = prob.refusals()
+        why = f" (the model refuses {'; '.join(said)})" if said else ""
         text = (f"{n_pen} residual(s) have no model solution at the best fit (data rows "
-                f"{shown}) and carry the penalty {prob.penalty:.3g}: chi-square, AIC and errors "
-                "are not meaningful; exclude those points or change the model")
+                f"{shown}){why} and carry the penalty {prob.penalty:.3g}: chi-square, AIC and "
+                "errors are not meaningful; exclude those points or change the model")
         notes.append(text)
         warn.append(text)
 
@@ -805,9 +862,19 @@ def _ci_sigmas(ci: bool | Sequence[float] | None) -> tuple[float, ...]:
         sig = tuple(float(s) for s in ci)  # type: ignore[union-attr]
     except (TypeError, ValueError):
         raise ParameterError(f"ci must be True or a list of sigmas, got {ci!r}") from None
-    if not sig or not all(math.isfinite(s) and 0 < s <= 5 for s in sig):
-        raise ParameterError(f"ci sigmas must lie in (0, 5], got {ci!r}")
+    lo, hi = CI_SIGMA_RANGE
+    if not sig or not all(math.isfinite(s) and lo <= s <= hi for s in sig):
+        raise ParameterError(f"ci sigmas must lie in [{lo:g}, {hi:g}] (numbers of standard "
+                             f"deviations, not probabilities: 1 sigma is 0.683, 2 is 0.954), got "
+                             f"{ci!r}")
     return tuple(sorted(set(sig)))
+
+
+def _lmfit_sigma(s: float) -> float:
+    """``s`` sigma as :func:`lmfit.conf_interval` takes it: it reads a value below 1 as a
+    probability, so s < 1 is passed as its probability erf(s / sqrt 2) (before, 0.5 sigma
+    was computed at probability 0.5 and every interval came back open)."""
+    return s if s >= 1.0 else math.erf(s / math.sqrt(2.0))
 
 
 def _check_emcee_args(steps: object, k: int, options: Mapping[str, Any] | None) -> None:
@@ -862,7 +929,8 @@ def confidence_intervals(result: FitResult, sigmas: Sequence[float] = DEFAULT_CI
         with warnings.catch_warnings(record=True) as wlist, np.errstate(all="ignore"):
             warnings.simplefilter("always")
             try:
-                table = lmfit.conf_interval(mini, best, sigmas=list(sig), maxiter=maxiter,
+                table = lmfit.conf_interval(mini, best, sigmas=[_lmfit_sigma(s) for s in sig],
+                                            maxiter=maxiter,
                                             prob_func=chi2_test if errors_known else None)
             except (lmfit.minimizer.MinimizerException, ValueError, RuntimeError) as exc:
                 result.warnings.append(f"confidence intervals not computed: {exc}")

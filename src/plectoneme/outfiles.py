@@ -9,19 +9,40 @@ Missing parent directories are created (as for ``--out`` directories); a parent 
 a file, a place where nothing can be created, a directory given where a file is
 expected (or the reverse) and a wrong suffix are refused with a :class:`ParameterError`
 naming the option.
+
+Every CSV file the package writes follows one convention (docs/data-format.md, "Missing
+values"): a value that is not available (NaN, an infinity, None) is an *empty field*,
+never the text ``nan``; numbers are written in full precision (``repr``).
+:func:`csv_cell` is that convention for one value.
 """
 
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import tempfile
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
+import numpy as np
+
 from .errors import ParameterError
 
 STDOUT = "-"
+
+
+def csv_cell(value: object) -> object:
+    """One CSV field: "" for a missing value (None, NaN, +-inf), ``repr`` of a finite float
+    (full precision), anything else as it is (the csv module writes its ``str``)."""
+    if value is None:
+        return ""
+    if isinstance(value, (bool, np.bool_)):
+        return value
+    if isinstance(value, (float, np.floating)):
+        v = float(value)
+        return repr(v) if math.isfinite(v) else ""
+    return value
 
 
 def _existing_ancestor(p: Path) -> Path:
@@ -114,4 +135,4 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         raise
 
 
-__all__ = ["STDOUT", "atomic_path", "check_dir", "check_file"]
+__all__ = ["STDOUT", "atomic_path", "check_dir", "check_file", "csv_cell"]

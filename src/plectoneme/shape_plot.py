@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .kirchhoff import RodSolution
-from .outfiles import atomic_path
+from .outfiles import atomic_path, csv_cell
 from .params import RodModuli
 from .plectoneme import cut_point
 from .shape import PlectonemeShape, assemble_plectoneme
@@ -135,5 +135,5 @@ def figure_1(
         w = csv.DictWriter(fh, fieldnames=list(rows[0].keys()))
         w.writeheader()
         for r_ in rows:
-            w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r_.items()})
+            w.writerow({k: csv_cell(v) for k, v in r_.items()})
     return {"png": png, "csv": csvp, "rows": rows}

@@ -134,7 +134,45 @@ def test_one_chain_is_flagged_single_chain_not_disagreeing():
     p = {"equilibrated": True, "errors_reliable": False, "consistent": False,
          "starts_agree": True, "n_chains": 1}
     assert flags(p) == ["errors-unreliable", "single-chain"]
+    assert flags({**p, "consistent": None}) == ["errors-unreliable", "single-chain"]
     assert flags({**p, "n_chains": 4}) == ["errors-unreliable", "chains-disagree"]
+    assert flags({**p, "n_chains": 4, "consistent": None}) == ["errors-unreliable"]
+
+
+def test_consistent_is_none_when_the_chains_cannot_be_compared():
+    """One chain has nothing to disagree with: consistent is None (not assessable), not
+    False; nor True for chains without within-chain errors.  Documented in
+    transition.combine_chains and sweep.overall_consistent."""
+    from plectoneme.simulation.sweep import overall_consistent
+    from plectoneme.simulation.transition import combine_chains
+
+    assert combine_chains([600.0], [1.0])["consistent"] is None
+    assert combine_chains([], [])["consistent"] is None
+    assert combine_chains([600.0, 601.0], [float("nan"), 1.0])["consistent"] is None
+    assert combine_chains([600.0, 601.0], [1.0, 1.0])["consistent"] is True
+    assert combine_chains([600.0, 640.0], [1.0, 1.0])["consistent"] is False
+    assert overall_consistent(None, None) is None
+    assert overall_consistent(True, None) is True
+    assert overall_consistent(True, False) is False and overall_consistent(None, False) is False
+
+
+def test_single_chain_run_has_consistent_empty_not_false(tmp_path, capsys):
+    out = tmp_path / "one"
+    argv = ["simulate", "--force", "2", "--turns", "0", "1", "--length", "30", "--steps",
+            "2000", "--chains", "1", "--seed", "4", "--out", str(out), "--workers", "1",
+            "--no-progress", "--json"]
+    assert run_cli(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [p["consistent"] for p in doc["points"]] == [None, None]
+    assert [p["diagnostics"]["consistent"] for p in doc["points"]] == [None, None]
+    with (out / "results.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["consistent"] for r in rows] == ["", ""] and {r["n_chains"] for r in rows} == {"1"}
+    # the table still says why the point is not to be trusted: one chain, no scatter
+    argv.remove("--json")
+    assert run_cli(argv) == 0
+    text = capsys.readouterr().out
+    assert text.count("single-chain") == 2 and "chains-disagree" not in text
 
 
 def test_turns_accept_a_space_separated_list_like_curve():

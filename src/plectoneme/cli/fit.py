@@ -23,7 +23,10 @@ NAME = "fit"
 
 #: models slow enough for a progress bar while fitting
 SLOW_MODELS = frozenset({"purohit2008", "domains"})
-CI_SIGMA = h.Quantity("ci", "sigma", 0.0, 5.0, lower_open=True)
+#: --ci SIGMA: numbers of standard deviations in [0.1, 5] (fitting.CI_SIGMA_RANGE)
+CI_SIGMA = h.Quantity("--ci SIGMA", "sigma", 0.1, 5.0)
+CI_RANGE_TEXT = ("a number of standard deviations in [0.1, 5], not a probability (1 sigma is "
+                 "probability 0.683, 2 is 0.954, 3 is 0.997)")
 
 
 
@@ -70,10 +73,13 @@ class CIAction(argparse.Action):
                 float(values[-1])
             except ValueError:
                 namespace.fix_tail = values.pop()  # the data file, written after --ci
-        try:
-            sigmas = [CI_SIGMA.check(v) for v in values]
-        except ParameterError as exc:
-            raise argparse.ArgumentError(self, str(exc)) from None
+        sigmas = []
+        for v in values:
+            try:
+                sigmas.append(CI_SIGMA.check(v))
+            except ParameterError:
+                raise argparse.ArgumentError(
+                    self, f"each SIGMA must be {CI_RANGE_TEXT}, got {v!r}") from None
         setattr(namespace, self.dest, sigmas)
 
 
@@ -84,7 +90,10 @@ def configure_parser(subparsers: Any) -> argparse.ArgumentParser:
         description=(
             "Weighted least-squares fit of a model's hat curves to measured extension (and "
             "optionally torque) versus added turns at one or more forces: best values with "
-            "standard errors, covariance, reduced chi-square, AIC and BIC.  DATA.csv has "
+            "standard errors, covariance, reduced chi-square chi^2 / (N - k) (N the number of "
+            "points: residuals, the data rows or twice that with --use-torque; k the number "
+            "of free parameters; the same number in the text report and as reduced_chi2 in "
+            "--json), AIC and BIC.  DATA.csv has "
             "the columns force_pN, turns, extension_nm and optionally extension_err_nm (one "
             "standard deviation) and torque_pNnm; other columns are ignored.  Parameter "
             "options (--bend-modulus, ...) give the starting value of a free parameter or "
@@ -119,7 +128,8 @@ def configure_parser(subparsers: Any) -> argparse.ArgumentParser:
                    help="torque error, pN nm, with --use-torque (default: none)")
     p.add_argument("--ci", nargs="*", action=CIAction, default=None, metavar="SIGMA",
                    help="profile-likelihood confidence intervals of the free parameters at "
-                        "these sigmas, each in (0, 5] (no value: 1 and 2) (default: none)")
+                        f"these sigmas, each {CI_RANGE_TEXT} (no value: 1 and 2) "
+                        "(default: none)")
     p.add_argument("--emcee", type=h.int_type("emcee", 10, 1_000_000), default=None,
                    metavar="STEPS",
                    help="also sample the posterior of the free parameters with emcee (flat "

@@ -43,7 +43,7 @@ import numpy as np
 from .. import params
 from ..errors import ParameterError
 from ..models.base import COMMON, ParamSpec
-from ..outfiles import STDOUT, check_dir, check_file
+from ..outfiles import STDOUT, check_dir, check_file, csv_cell
 
 PROG = "plectoneme"
 
@@ -59,6 +59,9 @@ MAX_POINTS = 100001  # centerline samples (shape --points, buckled --centerline)
 
 class UsageError(Exception):
     """A command-line usage error (argparse's), reported like every other error."""
+
+    #: the message already says which long options were not recognised (see Parser)
+    checked: bool = False
 
 
 def format_error(message: object) -> str:
@@ -93,17 +96,68 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
 
 class Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are raised (reported by ``main`` as one line), and that
-    reads ``-1e-3`` or ``-5:5:1`` as values, not as options."""
+    """ArgumentParser whose errors are raised (reported by ``main`` as one line), that
+    reads ``-1e-3`` or ``-5:5:1`` as values, not as options, and that takes long options
+    only spelled out (``allow_abbrev=False``: ``--forc 2`` is refused, not read as
+    ``--force 2``, so a new option can never change what an abbreviation meant)."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         kwargs.setdefault("formatter_class", HelpFormatter)
+        kwargs.setdefault("allow_abbrev", False)
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = _NUMBER_LIKE
 
     def error(self, message: str) -> NoReturn:
         """Raise :class:`UsageError` (reported by ``main`` as one line, exit 2)."""
         raise UsageError(message)
+
+    def parse_known_args(self, args: Sequence[str] | None = None,  # type: ignore[override]
+                         namespace: argparse.Namespace | None = None
+                         ) -> tuple[argparse.Namespace, list[str]]:
+        """As argparse's; a required option that is "missing" because it was abbreviated
+        (``--forc 2``) is reported as the unrecognised option it is, with the full name."""
+        try:
+            return super().parse_known_args(args, namespace)
+        except UsageError as exc:
+            if exc.checked or not str(exc).startswith("the following arguments are required"):
+                raise
+            tokens = list(sys.argv[1:] if args is None else args)
+            unknown = [t for t in tokens if t.startswith("--") and t != "--"
+                       and t.split("=", 1)[0] not in self._option_string_actions]
+            new = UsageError(unrecognized(self, unknown)) if unknown else exc
+            new.checked = True
+            raise new from None
+
+    def parse_args(self, args: Sequence[str] | None = None,  # type: ignore[override]
+                   namespace: argparse.Namespace | None = None) -> argparse.Namespace:
+        """As argparse's, with the full option name for an abbreviated one."""
+        ns, extras = self.parse_known_args(args, namespace)
+        if extras:
+            parser: argparse.ArgumentParser = self
+            for a in self._actions:  # the subcommand's parser knows its options
+                name = getattr(ns, a.dest, None)
+                if isinstance(a, argparse._SubParsersAction) and isinstance(name, str):
+                    parser = a.choices.get(name, self)
+            raise UsageError(unrecognized(parser, extras))
+        return ns
+
+
+def unrecognized(parser: argparse.ArgumentParser, tokens: Sequence[str]) -> str:
+    """``unrecognized arguments: --forc 2`` and, for an abbreviated long option, its name
+    (abbreviations are not accepted: ``allow_abbrev=False``)."""
+    options = sorted(o for o in parser._option_string_actions if o.startswith("--"))
+    hints = []
+    for t in tokens:
+        name = t.split("=", 1)[0]
+        if not name.startswith("--") or name in options:
+            continue
+        full = [o for o in options if o.startswith(name)]
+        if full:
+            hints.append(f"{name}: did you mean {' or '.join(full)}?")
+    text = f"unrecognized arguments: {' '.join(tokens)}"
+    if hints:
+        text += f" ({'; '.join(hints)} long options must be written in full)"
+    return text
 
 
 def add_subcommand(subparsers: Any, name: str, *, summary: str, description: str,
@@ -112,9 +166,10 @@ def add_subcommand(subparsers: Any, name: str, *, summary: str, description: str
     import textwrap
 
     epilog = "examples:\n" + "\n".join(f"  {e}" for e in examples)
+    # allow_abbrev=False also when the parent is a plain argparse parser (the shims)
     p = subparsers.add_parser(name, help=summary, description=textwrap.fill(description, 92),
-                              epilog=epilog,
-                              formatter_class=HelpFormatter)
+                              epilog=epilog, formatter_class=HelpFormatter,
+                              allow_abbrev=False)
     p._negative_number_matcher = _NUMBER_LIKE  # also when a plain argparse parser is the parent
     return p
 
@@ -509,13 +564,9 @@ def write_text(path: str, text: str) -> None:
 
 
 def _cell(v: Any) -> Any:
-    if v is None:
-        return ""
-    if isinstance(v, (float, np.floating)):
-        return repr(float(v)) if math.isfinite(v) else ""
     if isinstance(v, (bool, np.bool_)):
         return "true" if v else "false"
-    return v
+    return csv_cell(v)  # missing (None, NaN, inf): an empty field
 
 
 def table_csv(columns: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> str:

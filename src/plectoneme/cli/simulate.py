@@ -324,11 +324,15 @@ FLAGS: tuple[tuple[str, str], ...] = (("not-equilibrated", "equilibrated"),
 
 def flags(p: dict[str, Any]) -> list[str]:
     """The reliability flags of a point (empty when it is reliable).  One chain has no
-    scatter to agree or disagree with: its point is flagged "single-chain" (no error from
-    independent runs), not "chains-disagree"."""
-    out = [name for name, key in FLAGS if p.get(key) is False]
-    if p.get("n_chains") == 1 and "chains-disagree" in out:
-        out[out.index("chains-disagree")] = "single-chain"
+    scatter to agree or disagree with (its ``consistent`` is None, not assessable; files
+    written before said False): its point is flagged "single-chain" (no error from
+    independent runs), never "chains-disagree"."""
+    out = []
+    for name, key in FLAGS:
+        if key == "consistent" and p.get("n_chains") == 1:
+            out.append("single-chain")
+        elif p.get(key) is False:
+            out.append(name)
     return out
 
 

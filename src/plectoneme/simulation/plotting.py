@@ -107,7 +107,11 @@ def plot_hat_curve(points, model_curves: dict | None = None, *, path=None, title
 
 def flagged_point(p: dict) -> bool:
     """A point drawn as unreliable: not equilibrated, unreliable errors, chains that
-    disagree beyond their errors, or the two starts disagreeing."""
+    disagree beyond their errors, the two starts disagreeing, or a single chain (no error
+    from independent runs; its ``consistent`` is None, not assessable, as the table's
+    "single-chain" flag)."""
+    if p.get("n_chains") == 1:
+        return True
     return any(p.get(k) is False or p.get(k) == "False" for k in
                ("equilibrated", "errors_reliable", "consistent", "starts_agree"))
 

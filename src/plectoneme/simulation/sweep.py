@@ -16,7 +16,10 @@ process out):
 * ``point_F{F}_Lk{dLk}_{grid}.json``: the combined point; ``hist_F{F}_Lk{dLk}_{grid}.csv``
   its extension histogram (counts summed over chains).
 * ``results.csv``: every finished point in the directory (all sweeps), merged;
-  ``summary.csv``: the transition quantities of each (force, grid) with errors.
+  ``summary.csv``: the transition quantities of each (force, grid) with errors.  A value
+  that is not available (NaN: e.g. the extension of a state never sampled) and a flag
+  that cannot be assessed (``consistent`` with one chain, ``starts_agree`` without two
+  chains from each start) are an empty cell in both, null in the point's JSON.
 
 ``{grid}`` is a short hash of the turns grid and the run's settings, so names are unique
 per distinct input (forces and turns are written with 12 significant digits).
@@ -219,6 +222,18 @@ def _summed_histogram(rungs: list[dict], key: str, bin_nm: float) -> dict:
     return {"bin_nm": bin_nm, "left_edges_nm": edges, "counts": [counts[k] for k in edges]}
 
 
+def overall_consistent(*tests: bool | None) -> bool | None:
+    """The point's ``consistent`` from its quantities' chi^2 tests (extension, torque):
+    False when any test fails, True when at least one was made and none failed, None when
+    none could be made (one chain, or no within-chain errors: results.csv leaves the cell
+    empty, the JSON has null).  The same convention as ``starts_agree``."""
+    if any(t is False for t in tests):
+        return False
+    if any(t is True for t in tests):
+        return True
+    return None
+
+
 def combine_point(records: list[dict], q: int) -> dict:
     """Combine rung ``q`` of the given ladder records (independent chains) into one point."""
     rungs = [r["rungs"][q] for r in records]
@@ -244,7 +259,8 @@ def combine_point(records: list[dict], q: int) -> dict:
     diag = [r.get("diagnostics", {}) for r in rungs]
     pt["equilibrated"] = all(bool(d.get("equilibrated")) for d in diag)
     pt["errors_reliable"] = all(bool(d.get("errors_reliable")) for d in diag)
-    pt["consistent"] = bool(pt["extension_nm_consistent"] and pt["torque_pNnm_consistent"])
+    pt["consistent"] = overall_consistent(pt["extension_nm_consistent"],
+                                          pt["torque_pNnm_consistent"])
     # chains from the straight start against chains from the buckled start
     by_start: dict[str, list[float]] = {}
     for rec, r in zip(records, rungs):

@@ -81,9 +81,12 @@ def combine_chains(values: list[float], within_sems: list[float] | None = None) 
     Returns mean, sem (std over chains / sqrt(R), ddof = 1; NaN for R < 2), sem_within
     (the chains' own errors combined, sqrt(sum sem_i^2) / R), n_chains, and
     chi2_dof = sum ((x_i - mean)^2 / sem_i^2) / (R - 1): about 1 when the within-chain
-    errors describe the scatter; the point is flagged ``consistent = False`` when the
-    probability of a chi^2 that large is below 1% (the chains disagree beyond their
-    errors: unequilibrated, or errors underestimated).
+    errors describe the scatter; ``consistent`` is False when the probability of a chi^2
+    that large is below 1% (the chains disagree beyond their errors: unequilibrated, or
+    errors underestimated), True when it is not, and None when the test cannot be made:
+    fewer than two chains with a value (one chain has nothing to disagree with; it was
+    False, which flagged every single-chain point as "chains disagree"), or a chain
+    without a positive within-chain error (it was True).
     """
     from scipy.stats import chi2 as chi2_dist
 
@@ -92,7 +95,7 @@ def combine_chains(values: list[float], within_sems: list[float] | None = None) 
     out: dict = {"n_chains": int(r)}
     if r == 0:
         return out | {"mean": math.nan, "sem": math.nan, "sem_within": math.nan,
-                      "chi2_dof": math.nan, "consistent": False}
+                      "chi2_dof": math.nan, "consistent": None}
     mean = float(x.mean())
     sem = float(x.std(ddof=1) / math.sqrt(r)) if r >= 2 else math.nan
     out |= {"mean": mean, "sem": sem}
@@ -107,5 +110,5 @@ def combine_chains(values: list[float], within_sems: list[float] | None = None) 
             out["consistent"] = bool(chi2_dist.sf(c, r - 1) >= 0.01)
         else:
             out["chi2_dof"] = math.nan
-            out["consistent"] = r >= 2
+            out["consistent"] = None  # not assessable (see above)
     return out
