@@ -513,3 +513,37 @@ def test_hat_curve_is_continuous_where_the_lp_grid_gains_a_node():
                   .extension_nm[0] for kt in kts])
     steps = np.abs(np.diff(z))
     assert steps.max() < 2.0 * np.median(steps)
+
+def test_default_detector_is_the_fluctuating_superhelix():
+    # eqs. D5-D6 (docs/models.md, "What counts as buckled"): the default model's P(buckled)
+    # is that of detector="fluctuating", and it differs from the 12-nm-floor rule at 0.5 pN,
+    # where the loose superhelix needs ~23 nm instead of 12 nm to give 10 contacts: fewer
+    # states count as buckled, so buckling comes later
+    t = np.linspace(3.0, 5.0, 21)
+    default = get_model("domains").solve(0.5, t, states=False)
+    fluct = get_model("domains", detector="fluctuating").solve(0.5, t, states=False)
+    floor = get_model("domains", detector="superhelix").solve(0.5, t, states=False)
+    np.testing.assert_array_equal(default["p_buckled"], fluct["p_buckled"])
+    assert np.all(fluct["p_buckled"] <= floor["p_buckled"] + 1e-12)
+    assert np.max(floor["p_buckled"] - fluct["p_buckled"]) > 0.02
+    # the definition moves only the detector's quantities, not the ensemble's
+    np.testing.assert_allclose(fluct["extension_nm"], floor["extension_nm"], rtol=1e-12)
+
+
+def test_domains_the_detector_cannot_see_are_reported():
+    # at d = 10 nm the superhelix (2r > 10 nm) has no contact within the detector's 10 nm:
+    # P(buckled) = 0 although there are domains; the user is told, and detect_min_contour
+    # = 0 (every domain counts) gives the transition
+    t = np.linspace(0.0, 12.0, 25)
+    # (the thick superhelix also puts weight at the torque range's end: warned separately)
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        c = get_model("domains").curve(2.0, t, {"diameter": 10.0})
+    assert any(issubclass(w.category, PlectonemeWarning) and "does not see" in str(w.message)
+               for w in rec)
+    assert not np.isfinite(c.buckling_turns)
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        c0 = get_model("domains").curve(2.0, t, {"diameter": 10.0, "detect_min_contour": 0.0})
+    assert not any("does not see" in str(w.message) for w in rec)
+    assert np.isfinite(c0.buckling_turns)

@@ -42,10 +42,11 @@ def test_diameter_below_the_hard_core_range_is_refused(model):
 def test_plateau_torque_rises_with_the_hard_core(model):
     # a thicker superhelix needs a larger torque to hold its writhe, and its lower writhe
     # per length makes the post-buckling slope steeper (Marko-Siggia; here d = 1-8 nm)
-    # (at d = 8 nm the plateau torque nears the stretched state's limit: the model says so)
+    # (at d = 8 nm the plateau torque nears the stretched state's limit: the model says so,
+    # and from about 17 turns it reports the points as no-solution, beyond the window)
     t = np.arange(0.0, 17.0 + 1e-9, 0.25)
     rows = [model.curve(2.0, t, {"diameter": d}).transition() for d in (1.0, 2.0, 4.0)]
-    with pytest.warns(PlectonemeWarning, match="where the range is cut"):
+    with pytest.warns(PlectonemeWarning, match="stretched state's torque range"):
         rows.append(model.curve(2.0, t, {"diameter": 8.0}).transition())
     plateau = [r["plateau_torque_pNnm"] for r in rows]
     slope = [r["post_buckling_slope_nm_per_turn"] for r in rows]

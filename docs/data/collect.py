@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -162,8 +163,9 @@ def main(argv: list[str]) -> int:
     ``_plateau`` ladder after it (the longest equilibration, 2e6 moves: it wins the
     post-buckling turns it shares with a transition ladder), applied in that order: a later
     ladder's points take precedence at the turns it shares with an earlier one), write the
-    tables and print the reference table.  ``F{F}_L{L}_replica`` directories are not
-    merged: they are independent reruns for scripts/replica_check.py."""
+    tables and print the reference table.  ``F{F}_L{L}_replica`` directories (and
+    ``_replica2``, ``_replica3``, ...) are not merged: they are independent reruns for
+    scripts/replica_check.py."""
     args = list(argv[1:])
     base = None
     if "--base" in args:
@@ -176,7 +178,7 @@ def main(argv: list[str]) -> int:
     chis = []
     conditions: dict[str, list[Path]] = {}
     for d in sorted(runs.glob("F*_L*")):
-        if d.name.endswith("_replica"):
+        if re.search(r"_replica\d*$", d.name):
             continue  # an independent rerun to check the errors (scripts/replica_check.py)
         if d.is_dir() and (d / "summary.csv").exists():
             conditions.setdefault("_".join(d.name.split("_")[:2]), []).append(d)

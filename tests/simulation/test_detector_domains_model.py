@@ -77,3 +77,117 @@ def test_detector_threshold_is_the_models(loop_length):
     assert abs(2 * B * first - a) <= 2 * B
     if loop_length >= D.DETECT_MIN_CONTOUR_NM:  # the contour rule alone would count a curl
         assert 2 * B * first == D.DETECT_MIN_SUPERHELIX_NM
+
+
+# ---------------------------------------------------------------------------------------
+# the fluctuating superhelix (eqs. D5-D6, detector "fluctuating")
+# ---------------------------------------------------------------------------------------
+
+KT = 4.114  # pN nm at 298 K (the default temperature)
+KB = 50.0 * KT  # the default bend modulus, 50 nm persistence length
+DIAM = 4.0  # the default diameter, nm
+
+
+def _superhelix_at(force: float, torque: float) -> tuple[float, float, float, float]:
+    _, _, r, al = D.superhelix(np.array([torque]), KB, KT, DIAM, D.DEFAULT_CONFINEMENT)
+    sig = D.superhelix_fluctuation(np.array([torque]), r, KB, KT, DIAM, D.DEFAULT_CONFINEMENT)
+    l1 = D.coyne_loop(np.array([torque]), force, KB)["length"]
+    return float(r[0]), float(al[0]), float(sig[0]), float(l1[0])
+
+
+def fluctuating_domain(K: int, r: float, alpha: float, sigma: float, loop_length: float,
+                       rng: np.random.Generator) -> np.ndarray:
+    """Two strands of K vertices of a superhelix whose separation x(u) is a Gaussian field
+    with the spectrum of eq. (D5) (rms sigma), joined by an end loop of contour
+    ``loop_length`` that makes no contact (its vertices far from everything), and tails."""
+    n, du = 4096, B / 4.0
+    q = 2.0 * np.pi * np.fft.rfftfreq(n, du)
+    kappa = 0.5 * KB
+    # the stiffness k of eq. (D5) from its rms: sigma^2 = kT / (2 sqrt 2 k^(3/4) kappa^(1/4))
+    k = (KT / (2.0 * math.sqrt(2.0) * max(sigma, 1e-9) ** 2 * kappa**0.25)) ** (4.0 / 3.0)
+    amp = np.sqrt(1.0 / (k + kappa * q**4))
+    field = np.fft.irfft((rng.normal(size=q.size) + 1j * rng.normal(size=q.size)) * amp, n)
+    field *= sigma / field.std() if sigma > 0 else 0.0
+    u = np.arange(1, K + 1) * B
+    start = int(rng.integers(0, n - int(u[-1] / du) - 2))
+    x = np.maximum(2.0 * r + field[start + np.rint(u / du).astype(int)], DIAM)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    th = u * ca / r
+    s1 = np.stack([-x / 2 * np.cos(th), u * sa, -x / 2 * np.sin(th)], axis=-1)
+    s2 = np.stack([x / 2 * np.cos(th), u * sa, x / 2 * np.sin(th)], axis=-1)
+    m = round(loop_length / B) + 1  # the loop's vertices between the strands' u = 0 ends
+    loop = np.stack([200.0 + np.arange(m) * B, -300.0 + 0 * np.arange(m), 0 * np.arange(m)], -1)
+    t = np.arange(40) * B
+    pre = np.stack([-500.0 - t[::-1], 500.0 + 0 * t, 0 * t], axis=-1)
+    post = np.stack([900.0 + t, 800.0 + 0 * t, 0 * t], axis=-1)
+    return np.concatenate([pre, s1[::-1], loop, s2, post])
+
+
+def test_separation_rms_is_the_spectrum_integral():
+    # eq. (D5) against a direct quadrature of kT / (k + kappa q^4), with k = 2 f''(x*) from
+    # an independent difference of superhelix()'s own minimised energy in x = 2r
+    from scipy.integrate import quad
+
+    for torque in (7.3, 18.0, 29.3):
+        _, _, r, _ = D.superhelix(np.array([torque]), KB, KT, DIAM, D.DEFAULT_CONFINEMENT)
+        x0 = 2.0 * float(r[0])
+        conf = D.DEFAULT_CONFINEMENT * KT / (KB / KT) ** (1.0 / 3.0)
+
+        def fx(x: float, conf: float = conf, torque: float = torque) -> float:
+            a = np.linspace(0.75, 1.565, 40001)  # alpha by brute force, not _best_alpha
+            e = (KB * np.cos(a) ** 4 / (2 * (x / 2) ** 2) + conf / (x - DIAM) ** (2 / 3)
+                 - torque * np.sin(2 * a) / x)
+            return float(e.min())
+
+        h = 0.02
+        k = 2.0 * (fx(x0 + h) - 2 * fx(x0) + fx(x0 - h)) / h**2
+        var = KT / np.pi * quad(lambda qq, k=k: 1.0 / (k + 0.5 * KB * qq**4), 0, np.inf)[0]
+        sig = D.superhelix_fluctuation(np.array([torque]), r, KB, KT, DIAM,
+                                       D.DEFAULT_CONFINEMENT)[0]
+        assert sig == pytest.approx(math.sqrt(var), rel=0.02)
+
+
+def test_separation_rms_has_the_simulated_force_dependence():
+    # the simulated superhelices' spread (docs/figures/anatomy/superhelix_geometry.json,
+    # finding 10 of docs/models.md: interquartile range / 1.349 of the strands' separation in
+    # detected domains, 3.81, 1.86, 0.96, 0.59 nm at 0.5, 1, 2, 4 pN) falls 6.5-fold over
+    # 0.5-4 pN; eq. (D5), no constant of its own, falls as much and is 0.65-0.85 of it (the
+    # fast, in-tube fluctuations are the confinement term's, not in D5)
+    import json
+    from pathlib import Path
+
+    rows = json.loads((Path(__file__).parents[2] / "docs/figures/anatomy/"
+                       "superhelix_geometry.json").read_text())
+    ratios = []
+    for row in rows:
+        if row["domains"] < 100:
+            continue
+        q1, q3 = row["separation_quartiles_nm"]
+        torque = row["model"]["torque_pNnm"]
+        _, _, r, _ = D.superhelix(np.array([torque]), KB, KT, DIAM, D.DEFAULT_CONFINEMENT)
+        sig = D.superhelix_fluctuation(np.array([torque]), r, KB, KT, DIAM,
+                                       D.DEFAULT_CONFINEMENT)[0]
+        ratios.append(sig / ((q3 - q1) / 1.349))
+    assert len(ratios) == 4
+    assert 0.6 < min(ratios) and max(ratios) < 0.9
+
+
+@pytest.mark.parametrize("force, torque", [(0.5, 7.3), (1.0, 11.2), (2.0, 18.0), (4.0, 29.3)])
+def test_fluctuating_threshold_is_where_the_detector_sets_in(force, torque):
+    # eq. (D6)'s threshold 2 b K* against the simulation's detector on domains sampled with
+    # the fluctuations of eq. (D5): the detector finds at most 20% of the domains one vertex
+    # per strand below ceil(K*) and at least 60% at ceil(K*) (0.72 at 0.5 pN, 1.0 at 1-4
+    # pN); without fluctuations, exactly from ceil(K*)
+    r, al, sig, l1 = _superhelix_at(force, torque)
+    K_star = D.fluctuating_threshold(np.array([r]), al, sig, l1, DIAM)[0] / (2 * B)
+    K_first = math.ceil(K_star - 1e-9)
+    rng = np.random.default_rng(7)
+
+    def p_det(K: int, s: float, n: int = 120) -> float:
+        return sum(bool(detect_plectonemes(fluctuating_domain(K, r, al, s, l1, rng), B,
+                                           writhe=False)) for _ in range(n)) / n
+
+    assert p_det(K_first - 1, sig) <= 0.2
+    assert p_det(K_first, sig) >= 0.6
+    K0 = math.ceil(D.fluctuating_threshold(np.array([r]), al, 0.0, l1, DIAM)[0] / (2 * B) - 1e-9)
+    assert p_det(K0 - 1, 0.0, 1) == 0.0 and p_det(K0, 0.0, 1) == 1.0

@@ -89,7 +89,7 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
 
 #: calibrated effective constants (docs/models.md, "domains: calibration")
 DEFAULT_CONFINEMENT = 0.562
-DEFAULT_LOOP_FREE_ENERGY_KT = -4.45
+DEFAULT_LOOP_FREE_ENERGY_KT = -4.48
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
@@ -269,6 +269,29 @@ def _superhelix_nodes(count: int, step: float, Kb: float, kT: float, d: float, c
     return CubicHermite(nodes, f, -TWO_PI * w), nodes, r, al
 
 
+def _best_alpha(rr: np.ndarray, tt: np.ndarray, Kb: float) -> np.ndarray:
+    """The pitch angle minimising the superhelix free energy at radius rr and torque tt.
+
+    h'(alpha) = -2 Kb cos^3 sin / r^2 - tau cos(2 alpha) / r = 0; with t = tan(alpha) this is
+    the quartic t^4 - k t - 1 = 0, k = 2 Kb / (tau r), whose one positive root lies above 1
+    (alpha > 45 degrees). Newton from t0 = (k + 1)^(1/3) (f(t0) = t0 - 1 >= 0, f convex)
+    descends monotonically onto it; 4 steps reach double precision for k in [1e-6, 1e22]
+    (12 before the second session of 2026-12-18); 6 taken.
+    """
+    k = 2.0 * Kb / np.maximum(tt * rr, 1e-20)  # tau = 0: alpha = pi/2 to 3e-8
+    t = np.cbrt(k + 1.0)
+    for _ in range(6):
+        t = t - (t**4 - k * t - 1.0) / (4.0 * t**3 - k)
+    return np.arctan(t)
+
+
+def _superhelix_energy(rr: np.ndarray, aa: np.ndarray, gg: np.ndarray, tt: np.ndarray,
+                       Kb: float, conf: float) -> np.ndarray:
+    """f(r, alpha) of superhelix() at gap gg = 2 r - d (conf = c kT / A^(1/3), pN nm^(2/3))."""
+    return (Kb * np.cos(aa) ** 4 / (2.0 * rr**2) + conf / gg ** (2.0 / 3.0)
+            - tt * np.sin(2.0 * aa) / (2.0 * rr))
+
+
 def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
                confinement: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Minimised superhelix free energy per length f_p (pN) at torque tau (pN nm), vectorised.
@@ -286,24 +309,8 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
     r = (gap + diameter)[None, :] / 2.0
     t = tau[:, None]
 
-    def best_alpha(rr: np.ndarray, tt: np.ndarray) -> np.ndarray:
-        # h'(alpha) = -2 Kb cos^3 sin / r^2 - tau cos(2 alpha) / r = 0; with t = tan(alpha)
-        # this is the quartic t^4 - k t - 1 = 0, k = 2 Kb / (tau r), whose one positive root
-        # lies above 1 (alpha > 45 degrees). Newton from t0 = (k + 1)^(1/3) (f(t0) = t0 - 1
-        # >= 0, f convex) descends monotonically onto it; 4 steps reach double precision for
-        # k in [1e-6, 1e22] (12 before the second session of 2026-12-18); 6 taken.
-        k = 2.0 * Kb / np.maximum(tt * rr, 1e-20)  # tau = 0: alpha = pi/2 to 3e-8
-        t = np.cbrt(k + 1.0)
-        for _ in range(6):
-            t = t - (t**4 - k * t - 1.0) / (4.0 * t**3 - k)
-        return np.arctan(t)
-
-    def energy(rr: np.ndarray, aa: np.ndarray, gg: np.ndarray, tt: np.ndarray) -> np.ndarray:
-        return (Kb * np.cos(aa) ** 4 / (2.0 * rr**2) + conf / gg ** (2.0 / 3.0)
-                - tt * np.sin(2.0 * aa) / (2.0 * rr))
-
-    al = best_alpha(r, t)
-    f = energy(r, al, gap[None, :], t)
+    al = _best_alpha(r, t, Kb)
+    f = _superhelix_energy(r, al, gap[None, :], t, Kb, conf)
     k_min = np.argmin(f, axis=1)
     k = np.clip(k_min, 1, gap.size - 2)
     # parabolic refinement in ln(gap)
@@ -322,7 +329,8 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
     for _ in range(NEWTON_SUPERHELIX):
         gg = np.exp(xs[None, :] + np.array([-h, 0.0, h])[:, None])  # the three gaps at once
         rr = (gg + diameter) / 2.0
-        fs = energy(rr, best_alpha(rr, tau[None, :]), gg, tau[None, :])
+        fs = _superhelix_energy(rr, _best_alpha(rr, tau[None, :], Kb), gg, tau[None, :], Kb,
+                                conf)
         den = fs[0] - 2.0 * fs[1] + fs[2]
         step = np.where(den > 0, 0.5 * (fs[0] - fs[2]) / np.where(den > 0, den, 1.0), 0.0)
         xs = np.clip(xs + np.clip(step * h, -dx, dx), x[0], x[-1])
@@ -333,8 +341,8 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
     xs = np.where(edge, x[k_min], xs)
     g_best = np.exp(xs)
     r_best = (g_best + diameter) / 2.0
-    a_best = best_alpha(r_best, tau)
-    f_best = energy(r_best, a_best, g_best, tau)
+    a_best = _best_alpha(r_best, tau, Kb)
+    f_best = _superhelix_energy(r_best, a_best, g_best, tau, Kb, conf)
     w = np.sin(2.0 * a_best) / (2.0 * TWO_PI * r_best)
     return f_best, w, r_best, a_best
 
@@ -448,13 +456,16 @@ def min_detected_contour(min_separation: float = DETECTOR_MIN_SEPARATION_NM,
 DETECT_MIN_CONTOUR_NM = 54.0
 
 #: how a domain is detected (docs/models.md, "What counts as buckled"):
-#: "superhelix" (default): its contour, loop included, reaches detect_min_contour AND it has
+#: "fluctuating" (default since the first session of 2026-12-23): it has the superhelix of
+#: eq. (D6), where the detector's mean contact count on the fluctuating superhelix of eq.
+#: (D5) reaches 10 (the loop making none), and its contour reaches detect_min_contour;
+#: "superhelix" (the default before): its contour, loop included, reaches detect_min_contour AND it has
 #: at least DETECT_MIN_SUPERHELIX_NM of superhelix, since the end loop makes no contact of
 #: its own (a Coyne loop's legs are 15-22 nm apart at 0.5-4 pN, the contact distance is
 #: 10 nm: a bare curl is never detected, tests/simulation/test_detector_domains_model.py);
 #: "lollipop": the contour rule alone (the first version; every curl with a loop of
 #: >= 54 nm, i.e. F <~ 0.9 pN, counted as buckled)
-DETECTORS = ("superhelix", "lollipop")
+DETECTORS = ("superhelix", "lollipop", "fluctuating")
 #: superhelix contour (both strands) a detected domain needs at least: two vertices per
 #: strand (b = 3 nm).  From the simulation's own detector on an ideal domain (a circular
 #: loop of contour l1 between two strands of a 2.55 nm, 64 degree superhelix, K vertices
@@ -463,16 +474,132 @@ DETECTORS = ("superhelix", "lollipop")
 DETECT_MIN_SUPERHELIX_NM = 12.0
 
 
+#: the fluctuating-superhelix rule (detector "fluctuating", eqs. D5-D6): superhelix
+#: vertices per strand up to which the mean contact count is evaluated (360 nm of
+#: superhelix at b = 3 nm); a domain that needs more is never detected
+DETECT_MAX_VERTICES = 60
+
+
+def superhelix_fluctuation(tau: np.ndarray, radius: np.ndarray, Kb: float, kT: float,
+                           diameter: float, confinement: float) -> np.ndarray:
+    """rms fluctuation (nm) of the strands' separation x = 2r about the superhelix's 2r*.
+
+    The superhelix of superhelix() is the minimum of f(x) = min_alpha f(r = x/2, alpha) at
+    fixed torque; a slow modulation dx(s) of the separation along the strands (arc length
+    s) costs, per length of strand, 2 f(x) (two strands' contour) and the bending of the
+    two strands displaced by +-dx/2, 2 (Kb/2) (dx''/2)^2:
+
+        (D5)  dE = (1/2) int [k dx^2 + kappa (dx'')^2] ds,  k = 2 f''(x*), kappa = Kb/2,
+              <dx^2> = kT int dq/2pi 1/(k + kappa q^4) = kT / (2 sqrt(2) k^(3/4) kappa^(1/4)),
+
+    correlation length (kappa/k)^(1/4) (2.5-8 nm at 4-0.5 pN). The confinement term is the
+    free energy of the fast fluctuations at a given local gap (Odijk), so it is the
+    potential of the slow ones; no new constant. f'' from central differences of the
+    alpha-minimised energy (step 1e-3 of 2r*). Against the simulated superhelices
+    (docs/models.md, finding 10): 2.63, 1.37, 0.77, 0.47 nm at 0.5, 1, 2, 4 pN against the
+    interquartile range / 1.349 of the simulated separations, 3.8, 1.9, 0.96, 0.59 nm.
+    """
+    tau = np.asarray(tau, float)
+    x0 = 2.0 * np.asarray(radius, float)
+    conf = confinement * kT / (Kb / kT) ** (1.0 / 3.0)
+    h = 1e-3 * x0
+
+    def f(x: np.ndarray) -> np.ndarray:
+        r = x / 2.0
+        return _superhelix_energy(r, _best_alpha(r, tau, Kb), x - diameter, tau, Kb, conf)
+
+    fxx = (f(x0 + h) - 2.0 * f(x0) + f(x0 - h)) / (h * h)
+    k = 2.0 * np.maximum(fxx, 1e-12)
+    return np.sqrt(kT / (2.0 * math.sqrt(2.0) * k**0.75 * (0.5 * Kb) ** 0.25))
+
+
+_ERFC = np.frompyfunc(math.erfc, 1, 1)
+
+
+def _ndtr(z: np.ndarray) -> np.ndarray:
+    """The standard normal CDF (math.erfc elementwise: the model imports no scipy, and the
+    arrays here are a few thousand values)."""
+    z = np.asarray(z, float)
+    return 0.5 * _ERFC(-z / math.sqrt(2.0)).astype(float)
+
+
+def fluctuating_threshold(radius: np.ndarray, alpha: np.ndarray, sigma: np.ndarray,
+                          loop_length: np.ndarray, diameter: float,
+                          b: float = DETECTOR_SEGMENT_NM,
+                          contact: float = DETECTOR_CONTACT_DISTANCE_NM,
+                          min_separation: float = DETECTOR_MIN_SEPARATION_NM,
+                          min_contacts: int = DETECTOR_MIN_CONTACTS) -> np.ndarray:
+    """Superhelix (nm, both strands) a domain needs for the detector's mean contact count.
+
+    Vertices i, j = 1..K (spacing b from the end loop) of the two strands of a superhelix
+    of mean separation x* = 2r*, pitch angle alpha (to the plane normal to the axis):
+    a pair of offset o = |i - j| is |x cos(o b cos(alpha) / x*)|^2 + (o b sin(alpha))^2
+    apart for a local separation x, so it is a contact when x < x_o =
+    sqrt(contact^2 - (o b sin alpha)^2) / cos(o b cos(alpha) / x*), and l1 + (i + j) b >=
+    min_separation (the loop's contour l1 between the strands' ends). With x Gaussian about
+    x* with the rms sigma of eq. (D5), truncated at the hard core d,
+
+        (D6)  E[N](K) = sum_{i, j <= K; l1 + (i + j) b >= min_sep} P(x < x_|i-j| | x > d),
+
+    and the threshold is 2 b K*, K* where E[N] reaches min_contacts (linear between
+    integers, so that it is continuous in the torque). The end loop makes no contact (a
+    Coyne loop's legs are 15-22 nm apart, tests/simulation/test_detector_domains_model.py).
+    Checked against the simulation's detector on sampled domains with the fluctuations of
+    eq. (D5) (same test file): its detection sets in at the same K at 0.5-4 pN. At
+    sigma -> 0 and l1 >= 45 nm it is the 24-nm floor of docs/models.md (four vertices per
+    strand). inf where E[N] does not reach min_contacts within DETECT_MAX_VERTICES.
+    """
+    r = np.atleast_1d(np.asarray(radius, float))
+    al = np.broadcast_to(np.asarray(alpha, float), r.shape)
+    sg = np.maximum(np.broadcast_to(np.asarray(sigma, float), r.shape), 1e-9)
+    ell = np.broadcast_to(np.asarray(loop_length, float), r.shape)
+    x0 = 2.0 * r
+    ca, sa = np.cos(al), np.sin(al)
+    o_max = math.floor(contact / (b * float(np.min(sa)))) if np.min(sa) > 0 else 0
+    o = np.arange(o_max + 1)[None, :]
+    du = o * b
+    with np.errstate(invalid="ignore"):
+        xo = np.sqrt(np.maximum(contact**2 - (du * sa[:, None]) ** 2, 0.0)) \
+            / np.cos(du * ca[:, None] / x0[:, None])
+    xo = np.where((du * sa[:, None] < contact) & (du * ca[:, None] / x0[:, None] < 0.5 * np.pi),
+                  xo, -np.inf)
+    zd = (diameter - x0[:, None]) / sg[:, None]
+    below = _ndtr(zd)
+    p_o = np.clip((_ndtr((xo - x0[:, None]) / sg[:, None]) - below)
+                  / np.maximum(1.0 - below, 1e-300), 0.0, 1.0)       # (T, O)
+    # E[N](K) for K = 0..K_max: the pairs with max(i, j) = k and offset o are (k, k - o)
+    # and (k - o, k) (one pair for o = 0, none for o >= k), all with i + j = 2 k - o
+    K = DETECT_MAX_VERTICES
+    k = np.arange(K + 1)[None, :, None]                       # (1, K + 1, 1)
+    oo = np.arange(o_max + 1)[None, None, :]                  # (1, 1, O)
+    mult = np.where(oo == 0, 1.0, 2.0) * (k - oo >= 1)
+    far = ell[:, None, None] + (2 * k - oo) * b >= min_separation - 1e-9   # (T, K + 1, O)
+    shell = (mult * far * p_o[:, None, :]).sum(axis=2)
+    EN = np.cumsum(shell, axis=1)
+    need = float(min_contacts)
+    reached = EN[:, -1] >= need
+    k_hi = np.argmax(EN >= need, axis=1)                 # first K with E[N] >= need
+    k_lo = np.maximum(k_hi - 1, 0)
+    e_lo = EN[np.arange(r.size), k_lo]
+    e_hi = EN[np.arange(r.size), k_hi]
+    frac = np.where(e_hi > e_lo, (need - e_lo) / np.where(e_hi > e_lo, e_hi - e_lo, 1.0), 1.0)
+    Kstar = k_lo + np.clip(frac, 0.0, 1.0)
+    return np.where(reached, 2.0 * b * Kstar, np.inf)
+
+
 def detected_domains(n: np.ndarray, Lp: np.ndarray, loop_length: np.ndarray,
                      min_contour: float, cell: tuple[np.ndarray, np.ndarray] | None = None,
-                     rule: str = "superhelix") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                     rule: str = "superhelix", threshold: np.ndarray | None = None
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Detector statistics of a state of n domains of total superhelix length Lp.
 
     The n domain lengths Lp_i are uniform on the simplex sum Lp_i = Lp (the W_n measure);
     domain i is detected when Lp_i >= a: a = min_contour - loop_length (rule "lollipop":
     its contour, loop included, reaches min_contour), a = max(min_contour - loop_length,
-    DETECT_MIN_SUPERHELIX_NM) (rule "superhelix"); min_contour = 0 counts every domain
-    under both rules. Returns
+    DETECT_MIN_SUPERHELIX_NM) (rule "superhelix"), a = max(threshold, min_contour -
+    loop_length) (rule "fluctuating": ``threshold`` the superhelix of eq. D6 at each state's
+    torque, loop_length's shape); min_contour = 0 counts every domain under every rule.
+    Returns
     (probability that at least one domain is detected, mean number detected, mean detected
     contour loop_length + Lp_i summed over detected domains).  n and Lp: one value per
     state (shape (R,)); loop_length: (R,) or (R, P), a value per state and point; the
@@ -498,6 +625,10 @@ def detected_domains(n: np.ndarray, Lp: np.ndarray, loop_length: np.ndarray,
         a = np.maximum(min_contour - ell, DETECT_MIN_SUPERHELIX_NM)
     elif rule == "lollipop":
         a = min_contour - ell
+    elif rule == "fluctuating":
+        if threshold is None:
+            raise ParameterError("detector 'fluctuating' needs the threshold of eq. D6")
+        a = np.maximum(np.asarray(threshold, float).reshape(ell.shape), min_contour - ell)
     else:
         raise ParameterError(f"detector must be one of {', '.join(DETECTORS)}, got {rule!r}")
     q = np.zeros(ell.shape)
@@ -565,7 +696,7 @@ class DomainParams:
     loop_free_energy: float  # kT
     detect_min_contour: float = 0.0  # nm; a domain shorter than this counts as unbuckled
     stretched: str = "exact"  # twist part of the stretched chain: "exact" (W1) or "moroz-nelson"
-    detector: str = "superhelix"  # how a domain is detected (DETECTORS)
+    detector: str = "fluctuating"  # how a domain is detected (DETECTORS)
     segment_length: float = 0.0  # nm; > 0: the stretched part is the simulator's discrete chain
     neck: bool = True  # eq. (D4): each domain's neck contact, weight F l0^2 / (kT lambda)
 
@@ -632,6 +763,13 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
     a_p = np.interp(tau, nodes, a_nodes)
     loop = coyne_loop(tau, F, Kb)
     ell = loop["length"]
+    if p.detector == "fluctuating":
+        # eqs. (D5)-(D6): the superhelix a domain needs to be detected, at every node
+        sig = superhelix_fluctuation(tau, r_p, Kb, kT, p.diameter, p.confinement)
+        thr = fluctuating_threshold(r_p, a_p, sig, ell, p.diameter)
+        thr = np.where(np.isfinite(thr), thr, 1e9)   # never detected (interpolable)
+    else:
+        sig = thr = np.full(tau.shape, np.nan)
     A = -L * tau**2 / (2.0 * Kt) + L * f_s + g_end + g_end0
     a = tau * L / (TWO_PI * Kt) + L * w_s + w_end
     aF = L * zeta_s + z_end + z_end0
@@ -645,7 +783,8 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
     return {
         "tau": tau, "A": A, "B": B, "C": C, "a": a, "b": b, "c": c,
         "aF": aF, "bF": bF, "cF": cF, "dzeta_dF": dzeta_dF, "zeta_s": zeta_s,
-        "radius": r_p, "alpha": a_p, "loop_length": ell, "f_s": f_s, "f_p": f_p,
+        "radius": r_p, "alpha": a_p, "loop_length": ell, "separation_rms": sig,
+        "detect_threshold": thr, "f_s": f_s, "f_p": f_p,
         "w_s": w_s, "w_p": w_p, "w_loop": loop["writhe"], "w_end": w_end,
         "dlength_dtau": loop["dlength_dtau"], "tau_edge": tau_edge,
         # the superhelix's writhe per length at the edge, for the Lp grid's step (lp_width):
@@ -1050,8 +1189,9 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     # buckled as the simulation's detector sees it (docs/models.md, "What counts as
     # buckled"): a domain is detected when its contour, end loop included, reaches
     # p.detect_min_contour; the division of Lp among the n domains is uniform (W_n)
+    thr_s = lin(T["detect_threshold"]) if p.detector == "fluctuating" else None
     q, nd_det, contour_det = detected_domains(n, Lp, ell_s, p.detect_min_contour,
-                                              (cell_lo, cell_hi), p.detector)
+                                              (cell_lo, cell_hi), p.detector, thr_s)
     q = np.where(inside, q, 0.0)
     p_b = (P * q).sum(axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -1106,7 +1246,8 @@ class Domains(Model):
     See the module docstring and docs/models.md ("domains").  Two effective constants:
     ``confinement`` (c, dimensionless) and ``loop_free_energy`` (kT per domain, including
     the prefactor of the neck term).  Options: ``stretched`` ("exact": eq. W1 or the
-    discrete chain's table; "moroz-nelson"), ``detector`` ("superhelix", "lollipop") and
+    discrete chain's table; "moroz-nelson"), ``detector`` ("fluctuating", the default:
+    eqs. D5-D6; "superhelix", "lollipop") and
     ``neck`` (True: eq. D4, each domain's weight times F l0^2 / (kT lambda), l0 = 1 nm;
     False: the model before it, whose own calibration was c = 0.580, loop_free_energy =
     -1.54 kT).
@@ -1126,9 +1267,9 @@ class Domains(Model):
                   "prefactor of its neck contact, eq. D4)"),
         ParamSpec("detect_min_contour", DETECT_MIN_CONTOUR_NM, "nm", 0.0, 1000.0,
                   "a domain counts as buckled when its contour (end loop included) reaches "
-                  "this and (detector 'superhelix', the default) it has >= 12 nm of "
-                  "superhelix; 0: every domain counts; a definition of the observable, not "
-                  "a fitted constant"),
+                  "this and it has the superhelix the detector needs (detector "
+                  "'fluctuating', the default: eq. D6; 'superhelix': >= 12 nm); 0: every "
+                  "domain counts; a definition of the observable, not a fitted constant"),
         ParamSpec("segment_length", 0.0, "nm", 0.0, 10.0,
                   "0: the stretched part is the continuum (DNA); b > 0: the simulator's "
                   "discrete chain of segment b (its exact transfer matrix; b / (Kb/kT) in "
@@ -1136,7 +1277,7 @@ class Domains(Model):
                   "plectoneme simulate"),
     )
 
-    def __init__(self, stretched: str = "exact", detector: str = "superhelix",
+    def __init__(self, stretched: str = "exact", detector: str = "fluctuating",
                  neck: bool = True):
         if stretched not in STRETCHED:
             raise ParameterError(f"stretched must be one of {', '.join(STRETCHED)}, "
@@ -1195,6 +1336,7 @@ class Domains(Model):
         force = check_positive("force", force, "pN")  # "2" and numpy scalars, as in every model
         r = dict(self.solve(force, t, params, with_division=False, states=False))
         _mark_out_of_range(r, t, force, self.resolve(params)["bend_modulus"])
+        _warn_undetected(r, force, self.resolve(params))
         sign = np.where(t < 0, -1.0, 1.0)
         pb = r["p_buckled"]
         state = ["no-solution" if not o else ("plectoneme" if q >= 0.5 else "straight")
@@ -1210,6 +1352,36 @@ class Domains(Model):
                         extension_std_nm=r["extension_std_nm"],
                         extension_buckled_nm=r["extension_buckled_nm"],
                         extension_unbuckled_nm=r["extension_unbuckled_nm"])
+
+
+def _warn_undetected(r: Mapping[str, np.ndarray], force: float,
+                     params: Mapping[str, Any]) -> None:
+    """Warn where the molecule forms domains that the detector's definition does not see.
+
+    P(buckled) is the simulation's observable (its contact detector, docs/models.md "What
+    counts as buckled"): a superhelix wider than about 9 nm (large ``diameter``) has no
+    contacts within the detector's 10 nm, so P(buckled) stays near 0 however many domains
+    there are; the extension and the torque do not depend on the definition.
+    """
+    import warnings
+
+    from ..errors import PlectonemeWarning
+
+    if params.get("detect_min_contour", 0.0) <= 0.0:
+        return
+    nd, pb = np.asarray(r["mean_domains_all"], float), np.asarray(r["p_buckled"], float)
+    seen = np.isfinite(nd) & np.isfinite(pb)
+    # domains on average at some point, yet hardly ever detected anywhere
+    if not np.any(seen & (nd >= 1.0)) or np.nanmax(np.where(seen, pb, 0.0)) >= 0.1:
+        return
+    warnings.warn(PlectonemeWarning(
+        f"domains at F = {force:g} pN: the molecule forms plectoneme domains (mean number up "
+        f"to {np.nanmax(np.where(seen, nd, 0.0)):.2g}) that the detector's definition of "
+        f"buckled does not see (P(buckled) <= {np.nanmax(np.where(seen, pb, 0.0)):.2g}: at "
+        f"diameter {params.get('diameter', float('nan')):g} nm the superhelix has no contacts "
+        f"within {DETECTOR_CONTACT_DISTANCE_NM:g} nm), so buckling_turns and the jump are "
+        f"not determined; detect_min_contour = 0 counts every domain as buckled"),
+        stacklevel=3)
 
 
 def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
