@@ -763,8 +763,9 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
     a_p = np.interp(tau, nodes, a_nodes)
     loop = coyne_loop(tau, F, Kb)
     ell = loop["length"]
-    if p.detector == "fluctuating":
-        # eqs. (D5)-(D6): the superhelix a domain needs to be detected, at every node
+    if p.detector == "fluctuating" and tau_nodes is None:
+        # eqs. (D5)-(D6): the superhelix a domain needs to be detected, at every node (not
+        # for the force derivatives at fixed torques, tau_nodes given: _prepared)
         sig = superhelix_fluctuation(tau, r_p, Kb, kT, p.diameter, p.confinement)
         thr = fluctuating_threshold(r_p, a_p, sig, ell, p.diameter)
         thr = np.where(np.isfinite(thr), thr, 1e9)   # never detected (interpolable)
