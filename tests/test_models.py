@@ -223,3 +223,20 @@ def test_fit_command_is_wired(tmp_path, capsys):
         assert k in out
     p = out["parameters"]["bend_modulus"]
     assert abs(p["value"] - 190.0) < 3 * p["stderr"] and p["unit"] == "pN nm^2"
+
+
+def test_trap_keeps_the_models_warnings_for_its_balanced_points():
+    # domains at 2 pN, 750 nm in a stiff trap: the applied turns beyond the model's range
+    # have no balance (reported as such), and a point inside it whose state is at the edge
+    # of the torque range (large diameter: the model's own warning) is still reported by the
+    # model; before, every model warning was dropped once one point had no balance
+    m = get_model("domains")
+    turns = np.array([0.0, 4.0, 9.0, 12.0, 30.0])
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        c, n_mol = trap_curve(m, 2.0, turns, 50.0, params={"diameter": 8.0})
+    msgs = [str(w.message) for w in rec if issubclass(w.category, PlectonemeWarning)]
+    assert any("no balance of molecule and trap" in s for s in msgs)
+    assert any("torque range" in s for s in msgs)  # the model's own, for balanced points
+    assert c.state[-1] == "no-solution" and np.isnan(n_mol[-1])
+    assert np.all(np.isfinite(c.extension_nm[:-1]))

@@ -81,9 +81,26 @@ def trap_curve(model: Model, force: float, applied_turns: Sequence[float] | np.n
     # values: moroz-nelson at 2 pN, k = 10, "straight" at 13.5 nm of 750 from 14 turns on)
     fin = np.isfinite(G)
     edge = ((j == 0) | (j == grid.size - 1) | ~fin[jm] | ~fin[jp] | ~np.isfinite(e0))
-    with warnings.catch_warnings():
-        if edge.any():  # the model's own no-solution warning for the edge points is moot
+    if edge.all():
+        with warnings.catch_warnings():
+            # no balance anywhere: the model's own warnings for these points are moot
             warnings.simplefilter("ignore", PlectonemeWarning)
+            c = model.curve(force, n_mol, params)
+    elif edge.any():
+        # the model's curve at the balanced points only, with its own warnings (before, they
+        # were all suppressed as soon as one point sat at the edge), spread back onto every
+        # applied-turns point with NaN and "no-solution" at the edge ones
+        inner = model.curve(force, n_mol[~edge], params)
+        c = inner
+        m = int((~edge).sum())
+        for name, v in vars(inner).items():
+            if isinstance(v, np.ndarray) and v.shape == (m,):
+                full = np.full(na.shape, np.nan if v.dtype.kind == "f" else 0, dtype=v.dtype)
+                full[~edge] = v
+                setattr(c, name, full)
+        states = iter(inner.state)
+        c.state = ["no-solution" if e else next(states) for e in edge]
+    else:
         c = model.curve(force, n_mol, params)
     if edge.any():
         for name, v in vars(c).items():
