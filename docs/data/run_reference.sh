@@ -84,3 +84,9 @@ plectoneme simulate --force 2 --length 750 --turns 6.5 6.75 7 7.25 7.5 7.75 8 8.
 # and (18:23 UTC on, one core) replicas of the 375-nm and 1 pN, 750 nm transition ladders
 plectoneme simulate --force 2 --length 375 --turns 3.5 3.75 4 4.25 4.5 4.75 5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2029 --workers 1 --no-progress --out $RUNS/F2_L375_replica > $RUNS/F2_L375_replica.log 2>&1
 plectoneme simulate --force 1 --length 750 --turns 4.25 4.5 4.75 5 5.25 5.5 5.75 6 6.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2029 --workers 1 --no-progress --out $RUNS/F1_L750_replica > $RUNS/F1_L750_replica.log 2>&1
+# first session of 2026-12-23 (20:09 UTC on, one core each): a second replica of the calibration
+# condition's transition ladder (seed 2030; the first replica, seed 2029, had moved its jump by
+# 3.3 errors), and a replica of the 0.5 pN transition ladder (seed 2029; 21:10 UTC on), the
+# condition with the largest miss; neither merged (scripts/replica_check.py)
+plectoneme simulate --force 2 --length 750 --turns 6.5 6.75 7 7.25 7.5 7.75 8 8.5 9 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2030 --workers 1 --no-progress --out $RUNS/F2_L750_replica2 > $RUNS/F2_L750_replica2.log 2>&1
+plectoneme simulate --force 0.5 --length 750 --turns 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2029 --workers 1 --no-progress --out $RUNS/F0.5_L750_replica > $RUNS/F0.5_L750_replica.log 2>&1
