@@ -247,3 +247,41 @@ def test_figure_validation_without_data_says_so(tmp_path):
         figure_validation(tmp_path / "out", runs=empty)
     assert any(issubclass(w.category, PlectonemeWarning)
                and "no simulation data found" in str(w.message) for w in got)
+
+
+def _script(name: str):
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location(name, root / "scripts" / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_replica_spread_error_is_the_ladders_scatter():
+    # three ladders of one condition: the mean's error is their standard deviation over
+    # sqrt(3), whatever errors the chains claim; chi^2/dof of the ladders about their
+    # weighted mean with the claimed errors says whether those were honest
+    rs = _script("replica_spread")
+    ladders = [{"jump_nm": j, "jump_nm_err": 1.0, "buckling_turns": 7.0 + 0.01 * k,
+                "buckling_turns_err": 0.01} for k, j in enumerate((46.0, 52.0, 49.0))]
+    r = rs.spread(ladders)["jump_nm"]
+    assert r["mean"] == pytest.approx(49.0)
+    assert r["scatter_error"] == pytest.approx(3.0 / math.sqrt(3.0))
+    assert r["claimed_error"] == pytest.approx(math.sqrt(3.0) / 3.0)
+    assert r["chi2_dof"] == pytest.approx(18.0 / 2.0)   # (9 + 9 + 0) / 2
+    b = rs.spread(ladders)["buckling_turns"]
+    assert b["chi2_dof"] == pytest.approx(1.0)          # scatter as claimed
+
+
+def test_collect_skips_every_replica_directory(tmp_path):
+    # independent reruns (F2_L750_replica, F2_L750_replica2, ...) are checks of the errors,
+    # never merged into the reference tables
+    col = _collect_module()
+    for name, skip in (("F2_L750_replica", True), ("F2_L750_replica2", True),
+                       ("F0.5_L750_replica13", True), ("F2_L750_transition", False),
+                       ("F2_L750", False)):
+        assert col.is_replica(name) is skip

@@ -156,6 +156,12 @@ def _summary_of(points: list[dict]) -> dict:
     return row
 
 
+def is_replica(name: str) -> bool:
+    """An independent rerun of a ladder (``F2_L750_replica``, ``_replica2``, ...): a check
+    of the errors (scripts/replica_check.py), never merged into the tables."""
+    return re.search(r"_replica\d*$", name) is not None
+
+
 def main(argv: list[str]) -> int:
     """Merge the runs of each condition F{F}_L{L} (the main ladder and, where they were run,
     supplementary ladders ``F{F}_L{L}_SUFFIX``: a finer ``_transition`` ladder, better swaps
@@ -178,7 +184,7 @@ def main(argv: list[str]) -> int:
     chis = []
     conditions: dict[str, list[Path]] = {}
     for d in sorted(runs.glob("F*_L*")):
-        if re.search(r"_replica\d*$", d.name):
+        if is_replica(d.name):
             continue  # an independent rerun to check the errors (scripts/replica_check.py)
         if d.is_dir() and (d / "summary.csv").exists():
             conditions.setdefault("_".join(d.name.split("_")[:2]), []).append(d)
