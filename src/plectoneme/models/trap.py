@@ -86,6 +86,10 @@ def trap_curve(model: Model, force: float, applied_turns: Sequence[float] | np.n
             # no balance anywhere: the model's own warnings for these points are moot
             warnings.simplefilter("ignore", PlectonemeWarning)
             c = model.curve(force, n_mol, params)
+        for name, v in vars(c).items():
+            if isinstance(v, np.ndarray) and v.shape == na.shape and v.dtype.kind == "f":
+                setattr(c, name, np.full(na.shape, np.nan))
+        c.state = ["no-solution"] * na.size
     elif edge.any():
         # the model's curve at the balanced points only, with its own warnings (before, they
         # were all suppressed as soon as one point sat at the edge), spread back onto every
@@ -103,10 +107,6 @@ def trap_curve(model: Model, force: float, applied_turns: Sequence[float] | np.n
     else:
         c = model.curve(force, n_mol, params)
     if edge.any():
-        for name, v in vars(c).items():
-            if isinstance(v, np.ndarray) and v.shape == na.shape and v.dtype.kind == "f":
-                setattr(c, name, np.where(edge, np.nan, v))
-        c.state = ["no-solution" if e else st for e, st in zip(edge, c.state)]
         n_mol = np.where(edge, np.nan, n_mol)
         warnings.warn(PlectonemeWarning(
             f"{model.name} in a torsional trap (k = {k:g} pN nm/rad) at F = {force:g} pN: "
