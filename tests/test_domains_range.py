@@ -32,6 +32,29 @@ def test_refused_outside_the_range(model, force, length, match):
         model.curve(force, [0.0, 1.0], {"length": length})
 
 
+
+@pytest.mark.parametrize("params, bound", [
+    ({"temperature": 1.0}, W.A_MAX),           # a cold chain leaves the table first
+    ({"segment_length": 10.0, "bend_modulus": 1000.0},
+     W.stretch_range(10.0)[1]),               # the discrete chain's table is shorter
+])
+def test_refused_beyond_the_stretched_table_naming_force_and_temperature(model, params, bound):
+    # a = Kb F / kT^2 beyond the stretched chain's table: the error names the largest force
+    # at these moduli and temperature, and the smallest temperature at this force, both of
+    # which put a back on the table's edge
+    F = 2.0 if "segment_length" not in params else 8.0
+    with pytest.raises(ParameterError) as err:
+        model.curve(F, [0.0, 1.0], params)
+    msg = str(err.value)
+    assert "force must be <=" in msg and "temperature >=" in msg
+    Kb = float(params.get("bend_modulus", 205.0))
+    T = float(params.get("temperature", 300.0))
+    f_max = float(msg.split("force must be <= ")[1].split(" pN")[0])
+    t_min = float(msg.split("temperature >= ")[1].split(" K")[0])
+    kT = KB_PN_NM_PER_K * T
+    assert f_max == pytest.approx(bound * kT * kT / Kb, rel=2e-3)
+    assert KB_PN_NM_PER_K ** 2 * t_min ** 2 * bound / Kb == pytest.approx(F, rel=1e-2)  # 3 digits
+
 def test_diameter_below_the_hard_core_range_is_refused(model):
     # d -> 0 let the superhelix collapse (r -> 0, writhe per length diverging): at d = 0
     # the curve had been flat at 630 nm with 2.5 pN nm of torque from 5 turns on

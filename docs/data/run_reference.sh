@@ -90,3 +90,9 @@ plectoneme simulate --force 1 --length 750 --turns 4.25 4.5 4.75 5 5.25 5.5 5.75
 # condition with the largest miss; neither merged (scripts/replica_check.py)
 plectoneme simulate --force 2 --length 750 --turns 6.5 6.75 7 7.25 7.5 7.75 8 8.5 9 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2030 --workers 1 --no-progress --out $RUNS/F2_L750_replica2 > $RUNS/F2_L750_replica2.log 2>&1
 plectoneme simulate --force 0.5 --length 750 --turns 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2029 --workers 1 --no-progress --out $RUNS/F0.5_L750_replica > $RUNS/F0.5_L750_replica.log 2>&1
+# second session of 2026-12-23 (23:15 UTC on, one core): a replica of the 0.75 pN transition
+# ladder (seed 2029), the condition with the second-largest jump miss; not merged
+plectoneme simulate --force 0.75 --length 750 --turns 3.5 3.75 4 4.25 4.5 4.75 5 5.5 6 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2029 --workers 1 --no-progress --out $RUNS/F0.75_L750_replica > $RUNS/F0.75_L750_replica.log 2>&1
+# the same session, 23:25 UTC on, the other core: a replica of the 1 pN, 1500 nm transition
+# ladder (seed 2029), a jump miss of the domains model (+13%); not merged
+plectoneme simulate --force 1 --length 1500 --turns 8.5 8.75 9 9.25 9.5 10 10.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2029 --workers 1 --no-progress --out $RUNS/F1_L1500_replica > $RUNS/F1_L1500_replica.log 2>&1

@@ -220,6 +220,15 @@ def discrete_range(Kb: float, kT: float) -> tuple[float, float]:
     return float(boa[0] * A), float(boa[-1] * A)
 
 
+def stretch_range(segment_length: float = 0.0) -> tuple[float, float]:
+    """The range of a = Kb F / kT^2 the stretched chain's table covers: the continuum's
+    (eq. W1, [A_MIN, A_MAX]) or, for segment_length > 0, the discrete chain's."""
+    if segment_length == 0.0:
+        return A_MIN, A_MAX
+    x = _discrete_table()["x"]
+    return math.exp(float(x[0])), math.exp(float(x[-1]))
+
+
 def check_segment_length(segment_length: float, Kb: float, kT: float) -> float:
     """segment_length itself if it is 0 (the continuum) or inside the discrete chain's
     table at bend modulus Kb (b / A on the table's slices), else a ParameterError."""

@@ -66,7 +66,7 @@ from ..curves import HatCurve, slope_and_plateau
 from ..errors import ParameterError
 from ..interp import CubicHermite
 from ..params import as_turns, check_positive, check_temperature
-from ..twisted_wlc import check_segment_length, max_torque, twist_part
+from ..twisted_wlc import check_segment_length, max_torque, stretch_range, twist_part
 from ..units import KB_PN_NM_PER_K
 from .base import COMMON, Model, ParamSpec, register
 
@@ -1316,6 +1316,18 @@ class Domains(Model):
                 f"shorter molecule has no room for a domain's end loop and the walls' excluded "
                 f"zones), got {p['length']:g}")
         b = check_segment_length(p["segment_length"], p["bend_modulus"], kT)
+        a_max = stretch_range(b)[1]
+        if self.options["stretched"] == "exact" and p["bend_modulus"] * force > a_max * kT * kT:
+            # the stretched chain's table ends there (eq. W1, or the discrete chain's): name
+            # the force's bound and the temperature's, since a cold chain reaches it first
+            f_max = a_max * kT * kT / p["bend_modulus"]
+            t_min = math.sqrt(p["bend_modulus"] * force / a_max) / KB_PN_NM_PER_K
+            raise ParameterError(
+                f"force must be <= {f_max:.3g} pN for the domains model at bend modulus "
+                f"{p['bend_modulus']:g} pN nm^2 and {p['temperature']:g} K, or the "
+                f"temperature >= {t_min:.3g} K at {force:g} pN (Kb F / kT^2 <= {a_max:g}: the "
+                f"stretched chain's table{' of the discrete chain' if b > 0 else ''} ends "
+                f"there), got force {force:g} pN at {p['temperature']:g} K")
         if b > 0 and self.options["stretched"] != "exact":
             raise ParameterError("segment_length > 0 (the discrete chain) needs "
                                  "stretched='exact', got stretched='moroz-nelson'")
