@@ -121,7 +121,7 @@ def calibrate(table: dict[str, np.ndarray], error_scale: float = 1.0,
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("csv", help="results.csv of a simulation sweep (or its directory)")
     ap.add_argument("--error-scale", type=float, default=1.0)
     ap.add_argument("--no-p-buckled", action="store_true", help="fit extension and torque only")

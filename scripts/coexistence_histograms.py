@@ -169,7 +169,7 @@ def plot(res: list[dict], out: Path) -> None:
 
 
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0], allow_abbrev=False)
     ap.add_argument("data", nargs="?", default="docs/data")
     ap.add_argument("--runs", default="/work/runs",
                     help="raw sweep directories with per-chain histograms (errors)")

@@ -36,7 +36,7 @@ def ladders(runs: Path) -> dict[str, list[Path]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("runs", nargs="?", default="/work/runs")
     ap.add_argument("--windows", type=int, default=3)
     ap.add_argument("--json", help="write the numbers as JSON")

@@ -87,7 +87,7 @@ def analyse(data: Path) -> list[dict]:
 
 
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0], allow_abbrev=False)
     ap.add_argument("data", nargs="?", default="docs/data")
     ap.add_argument("--json", default=None)
     a = ap.parse_args(argv[1:])

@@ -48,7 +48,7 @@ def read(path: Path) -> dict[float, dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("replica")
     ap.add_argument("reference")
     ap.add_argument("--json")

@@ -112,7 +112,7 @@ def model_anatomy(force: float, turns: float, length: float) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("--force", type=float, required=True)
     ap.add_argument("--turns", type=float, required=True)
     ap.add_argument("--length", type=float, default=750.0)

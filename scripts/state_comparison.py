@@ -64,7 +64,7 @@ def compare(path: Path) -> list[dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("data", nargs="?", default="docs/data")
     ap.add_argument("--conditions", nargs="*", help="e.g. F0.5_L750 F2_L750 (default: all)")
     ap.add_argument("--json", help="also write the numbers as JSON")

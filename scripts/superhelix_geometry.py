@@ -93,7 +93,7 @@ def analyse(directory: str) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("dirs", nargs="*")
     ap.add_argument("--json")
     a = ap.parse_args(argv)

@@ -23,7 +23,7 @@ from plectoneme.validation import count_misses, markdown_table, validate
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("runs", nargs="?", default="/work/runs")
     ap.add_argument("--out", help="write the Markdown here instead of printing it")
     ap.add_argument("--json", help="also write the numbers as JSON")
