@@ -1,0 +1,94 @@
+"""The domains model's jump and buckling turns against every independent ladder of a condition.
+
+    PYTHONPATH=src python scripts/jump_all_ladders.py [docs/figures] [--json OUT]
+
+For each condition with replica checks in DIR (``replica_F{F}_L{L}.json``,
+``replica2_F{F}_L{L}.json``, ...: ``scripts/replica_check.py``, the reference ladder and one
+replica summarised alike on the turns they share), the R + 1 independent ladders' buckling
+turns and jump; their mean; its error two ways, from the ladders' scatter s / sqrt(R + 1)
+(ddof 1; with two ladders half their difference, itself uncertain by ~70%) and as the
+chains claim it, sqrt(sum e_i^2) / (R + 1); and the domains model's value from
+``validation_table.json`` in DIR, its relative difference and its distance in units of the
+larger of the two errors.  The issue's bar: within 5%, or within two errors where the
+simulation's error is larger.  The reference data (docs/data) and the validation table keep
+the reference ladders' values: this is the check of how much the verdict depends on which
+ladder is the reference.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+from pathlib import Path
+
+PAT = re.compile(r"^replica(\d*)_F([0-9.]+)_L([0-9.]+)\.json$")
+QUANTS = (("buckling_turns", "buckling (turns)", 3), ("jump_nm", "jump (nm)", 1))
+
+
+def conditions(folder: Path) -> dict[tuple[float, float], list[dict]]:
+    out: dict[tuple[float, float], list[dict]] = {}
+    for p in sorted(folder.iterdir()):
+        m = PAT.match(p.name)
+        if m:
+            key = (float(m.group(2)), float(m.group(3)))
+            out.setdefault(key, []).append(json.loads(p.read_text())["summaries"])
+    return out
+
+
+def model_values(folder: Path) -> dict[tuple[float, float], dict[str, float]]:
+    table = json.loads((folder / "validation_table.json").read_text())
+    return {(float(c["force_pN"]), float(c["length_nm"])):
+            {q: float(c["quantities"][q]["domains"][0]) for q, _, _ in QUANTS} for c in table}
+
+
+def combine(checks: list[dict], q: str) -> dict:
+    ref = checks[0]["reference"]
+    for c in checks[1:]:  # the reference is the same ladder in every check
+        if not math.isclose(c["reference"][q], ref[q], rel_tol=1e-9):
+            raise SystemExit(f"replica checks disagree on the reference's {q}")
+    v = [ref[q]] + [c["replica"][q] for c in checks]
+    e = [ref[q + "_err"]] + [c["replica"][q + "_err"] for c in checks]
+    n = len(v)
+    mean = sum(v) / n
+    sd = math.sqrt(sum((x - mean) ** 2 for x in v) / (n - 1))
+    return {"ladders": v, "errors": e, "mean": mean, "scatter_err": sd / math.sqrt(n),
+            "claimed_err": math.sqrt(sum(x * x for x in e)) / n}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], allow_abbrev=False)
+    ap.add_argument("folder", nargs="?", default="docs/figures")
+    ap.add_argument("--json", help="write the table here")
+    a = ap.parse_args(argv)
+    folder = Path(a.folder)
+    models = model_values(folder)
+    rows = []
+    print("| condition | quantity | ladders | mean +- scatter (claimed) | domains | "
+          "difference |")
+    print("|---|---|---|---|---|---|")
+    for (F, L), checks in sorted(conditions(folder).items()):
+        for q, label, nd in QUANTS:
+            c = combine(checks, q)
+            mod = models[(F, L)][q]
+            err = max(c["scatter_err"], c["claimed_err"])
+            rel = (mod - c["mean"]) / c["mean"]
+            z = (mod - c["mean"]) / err
+            miss = abs(rel) > 0.05 and abs(z) > 2.0
+            rows.append({"force_pN": F, "length_nm": L, "quantity": q, **c, "domains": mod,
+                         "relative": rel, "z": z, "miss": miss})
+            lad = " / ".join(f"{x:.{nd}f} +- {y:.{nd}f}" for x, y in zip(c["ladders"],
+                                                                          c["errors"]))
+            mtxt = f"**{mod:.{nd}f}**" if miss else f"{mod:.{nd}f}"
+            print(f"| F = {F:g} pN, L = {L:g} nm | {label} | {lad} | {c['mean']:.{nd}f} +- "
+                  f"{c['scatter_err']:.{nd}f} ({c['claimed_err']:.{nd}f}) | {mtxt} | "
+                  f"{100 * rel:+.1f}%, {z:+.1f} errors |")
+    if a.json:
+        Path(a.json).write_text(json.dumps(rows, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
