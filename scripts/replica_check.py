@@ -8,6 +8,9 @@ have, the difference of extension, torque and P(buckled) over the combined error
 sqrt(e_ref^2 + e_rep^2) (each error from its own chains' scatter, docs/simulation.md);
 then the buckling turns and the jump of each, by the sweep's own code
 (``sweep.sweep_summary``) on the same turns only, so that the two are computed alike.
+With ``--window-from docs/data/F{F}_L{L}_summary.csv`` also the post-buckling slope and
+plateau torque of both over the reference's window (its buckling turns + 1 to + 6), by the
+summaries' own weighted fits (``curves``), for replicas of post-buckling points.
 If the errors are honest the z-scores scatter like a unit normal: chi^2 / n near 1
 (with 4 chains per point the errors are themselves uncertain, so |z| up to ~3 is not rare).
 """
@@ -21,6 +24,9 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
+
+from plectoneme.curves import PLATEAU_WINDOW_TURNS, _weighted_line, _weighted_mean
 from plectoneme.simulation.sweep import sweep_summary
 
 QUANT = (("extension_nm", "extension_sem_nm", "extension (nm)"),
@@ -52,6 +58,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("replica")
     ap.add_argument("reference")
     ap.add_argument("--json")
+    ap.add_argument("--window-from", metavar="SUMMARY_CSV",
+                    help="also the post-buckling slope and plateau torque of both ladders over "
+                         "the window buckling + 1 to + 6 turns of this summary's buckling turns "
+                         "(for a replica of post-buckling points only, whose own buckling is "
+                         "not on its turns), by the summaries' own weighted fits")
     a = ap.parse_args(argv)
     rep = read(Path(a.replica) / "results.csv")
     ref = read(Path(a.reference))
@@ -94,6 +105,30 @@ def main(argv: list[str] | None = None) -> int:
           f"{b[1]:.3f} +- {be[1]:.3f} turns (z = {(b[1] - b[0]) / math.hypot(*be):+.1f}); "
           f"jump {j[0]:.1f} +- {je[0]:.1f} / {j[1]:.1f} +- {je[1]:.1f} nm "
           f"(z = {(j[1] - j[0]) / math.hypot(*je):+.1f})")
+    if a.window_from:
+        with open(a.window_from, newline="") as fh:
+            tb = float(next(csv.DictReader(fh))["buckling_turns"])
+        lo, hi = tb + PLATEAU_WINDOW_TURNS[0], tb + PLATEAU_WINDOW_TURNS[1]
+        win = [t for t in common if lo - 1e-9 <= t <= hi + 1e-9]
+        if len(win) < 3:
+            raise SystemExit(f"fewer than 3 common turns in the window {lo:g}-{hi:g}")
+        for name, src in (("reference", ref), ("replica", rep)):
+            x = np.array(win)
+            sl = _weighted_line(x, np.array([src[t]["extension_nm"] for t in win]),
+                                np.array([src[t]["extension_sem_nm"] for t in win]))
+            pl = _weighted_mean(np.array([src[t]["torque_pNnm"] for t in win]),
+                                np.array([src[t]["torque_sem_pNnm"] for t in win]))
+            summ[name].update({"window_turns": [lo, hi], "window_points": len(win),
+                               "post_buckling_slope_nm_per_turn": sl[0],
+                               "post_buckling_slope_nm_per_turn_err": sl[1],
+                               "plateau_torque_pNnm": pl[0], "plateau_torque_pNnm_err": pl[1]})
+        for q, lab in (("post_buckling_slope_nm_per_turn", "slope (nm/turn)"),
+                       ("plateau_torque_pNnm", "plateau torque (pN nm)")):
+            v = [summ[n][q] for n in ("reference", "replica")]
+            e = [summ[n][q + "_err"] for n in ("reference", "replica")]
+            print(f"window {lo:.2f}-{hi:.2f} turns ({len(win)} common points): {lab} "
+                  f"{v[0]:.2f} +- {e[0]:.2f} / {v[1]:.2f} +- {e[1]:.2f} "
+                  f"(z = {(v[1] - v[0]) / math.hypot(*e):+.1f})")
     if a.json:
         def clean(x):
             if isinstance(x, float) and not math.isfinite(x):
