@@ -81,6 +81,8 @@ def test_simulate_local_parallel_json_csv_and_skip(tmp_path, capsys):
         (["--length", "750", "--segment-length", "3.1"], "segment_length"),
         (["--diameter", "-2"], "diameter"),
         (["--workers", "0"], "workers"),
+        (["--checkpoint-interval", "-1"], "checkpoint_interval"),
+        (["--checkpoint-interval", "nan"], "checkpoint_interval"),
     ],
 )
 def test_bad_input_exits_nonzero_with_one_line_message(tmp_path, capsys, extra, name):
@@ -225,3 +227,11 @@ def test_python_dash_m_runs_the_cli():
     r = subprocess.run([sys.executable, "-m", "plectoneme", "simulate", "--help"], check=False,
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0 and "--plot" in r.stdout
+
+
+def test_run_sweep_refuses_a_negative_checkpoint_interval(tmp_path):
+    from plectoneme.errors import ParameterError
+    from plectoneme.simulation.sweep import run_sweep
+
+    with pytest.raises(ParameterError, match="checkpoint_interval"):
+        run_sweep([2.0], [0.0], steps=10, out=tmp_path / "o", checkpoint_interval=-1.0)

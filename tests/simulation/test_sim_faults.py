@@ -189,7 +189,7 @@ def test_ctrl_c_stops_the_workers_and_keeps_checkpoints(tmp_path):
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "plectoneme", "simulate", "--force", "2", "--turns", "0", "1",
            "--length", "300", "--steps", "50000000", "--out", str(out), "--workers", "2",
-           "--chains", "2", "--no-progress"]
+           "--chains", "2", "--no-progress", "--checkpoint-interval", "0.5"]
     # default SIGINT in the child: a suite started as a background job (`cmd &` in a
     # non-interactive shell) has SIGINT ignored, and the child would inherit that
     parent = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,

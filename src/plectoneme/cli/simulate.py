@@ -40,6 +40,8 @@ DIAMETER = ParamSpec("diameter", 4.0, "nm", 0.0, 100.0,
 TRAP = ParamSpec("trap_stiffness", math.nan, "pN nm/rad", 1e-9, 1e6, "torsional trap stiffness")
 TIMEOUT = ParamSpec("connect_timeout", DEFAULT_CONNECT_TIMEOUT, "s", 0.1, 600.0,
                     "time allowed to connect to --scheduler")
+CHECKPOINT = ParamSpec("checkpoint_interval", 30.0, "s", 0.0, 86400.0,
+                       "seconds between a ladder's checkpoint writes")
 
 
 def have_numba() -> bool:
@@ -108,6 +110,12 @@ def configure_parser(subparsers: Any) -> argparse.ArgumentParser:
                    default=TIMEOUT.default, metavar="SECONDS",
                    help="with --scheduler: give up connecting after SECONDS, in [0.1, 600] "
                         + h.default_text(TIMEOUT.default, "s"))
+    p.add_argument("--checkpoint-interval", dest="checkpoint_interval",
+                   type=h.spec_type(CHECKPOINT), default=CHECKPOINT.default, metavar="SECONDS",
+                   help="write each ladder's checkpoint (checkpoints/*.npz, what an interrupted "
+                        "run resumes from) once SECONDS have passed since the last, checked at "
+                        "the end of each block of moves, in [0, 86400]; 0: after every block "
+                        + h.default_text(CHECKPOINT.default, "s"))
     p.add_argument("--snapshots", type=h.int_type("snapshots", 0, MAX_SNAPSHOTS), default=0,
                    metavar="N", help="XYZ snapshots per point (sweeps write none: only 0 is "
                                      "accepted here; use sampler.simulate(..., snapshots=)) "
@@ -290,7 +298,8 @@ def execute(args: argparse.Namespace) -> int:
                            on_result=on_result, chains=args.chains,
                            exchange=not args.no_exchange,
                            buckled_starts=not args.no_buckled_starts, torques=torques,
-                           connect_timeout=args.connect_timeout)
+                           connect_timeout=args.connect_timeout,
+                           checkpoint_interval=args.checkpoint_interval)
     except KeyboardInterrupt:
         return _interrupted(str(args.out), finished, total)
     if args.plot is not None:

@@ -50,6 +50,7 @@ from ..errors import ParameterError
 from ..params import (
     check_finite,
     check_int,
+    check_nonnegative,
     check_positive,
     parse_turns,  # noqa: F401  (re-exported)
 )
@@ -171,6 +172,7 @@ def run_ladder_task(task: dict) -> dict:
     kwargs = {"equilibrate": task["equilibrate"], "seed": task["seed"], "moves": moves,
                   "exchange": task["exchange"], "initial": initial, "checkpoint": ckpt,
                   "progress": task["progress"], "detector": det,
+                  "checkpoint_interval": task.get("checkpoint_interval", 30.0),
                   "label": f"{name} ({task['index']}/{task['n_tasks']}) "}
     try:
         results, xstats = run_ladder(models, task["steps"], **kwargs)
@@ -412,6 +414,7 @@ def run_sweep(
     detector: DetectorSettings | None = None,
     connect_timeout: float = 10.0,
     torques=None,
+    checkpoint_interval: float = 30.0,
 ) -> list[dict]:
     """Simulate forces x turns as ``chains`` independent ladders per force; return the points.
 
@@ -424,6 +427,8 @@ def run_sweep(
     torques : with model_options ensemble = "torque", the imposed torques (pN nm) instead
         of ``turns`` (which is then ignored).
     on_result : optional callback(point) called as each point is combined.
+    checkpoint_interval : seconds between a ladder's checkpoint writes (0: at every block;
+        not part of a ladder's identity, so a resumed run may change it).
     Returns the combined points of this sweep, sorted by force and turns.
     """
     forces = [check_positive("force", f, "pN") for f in np.atleast_1d(forces)]
@@ -447,6 +452,7 @@ def run_sweep(
     if equilibrate is not None:
         equilibrate = check_int("equilibrate", equilibrate, 0)
     chains = check_int("chains", chains, 1)
+    checkpoint_interval = check_nonnegative("checkpoint_interval", checkpoint_interval, "s")
     if snapshots:
         raise ParameterError("snapshots are not written by sweeps; use simulate(..., snapshots=)")
     moves = moves or MoveSettings()
@@ -463,7 +469,8 @@ def run_sweep(
     with DirectoryLock(out):
         return _run_locked(forces, rung_values, rung_key, opts, steps, equilibrate, seed, moves,
                            det, out, workers, scheduler, progress, on_result, chains, exchange,
-                           buckled_starts, buckled_start_moves, connect_timeout)
+                           buckled_starts, buckled_start_moves, connect_timeout,
+                           checkpoint_interval)
 
 
 def _equilibrate_of(out: Path, name: str, steps: int, equilibrate: int | None) -> int:
@@ -485,7 +492,7 @@ def _equilibrate_of(out: Path, name: str, steps: int, equilibrate: int | None) -
 
 def _run_locked(forces, rung_values, rung_key, opts, steps, equilibrate, seed, moves, det, out,
                 workers, scheduler, progress, on_result, chains, exchange, buckled_starts,
-                buckled_start_moves, connect_timeout):
+                buckled_start_moves, connect_timeout, checkpoint_interval=30.0):
     groups: dict[float, dict] = {}
     tasks: list[dict] = []
     for f in forces:
@@ -510,6 +517,7 @@ def _run_locked(forces, rung_values, rung_key, opts, steps, equilibrate, seed, m
                     "exchange": exchange, "start": start, "detector": det.to_dict(),
                     "buckled_start_moves": buckled_start_moves, "out": str(out),
                     "progress": progress, "chain": c,
+                    "checkpoint_interval": checkpoint_interval,
                     "name": f"ladder_F{_num(f)}_c{c}_{grid}"}
             tasks.append(task)
             groups[f]["tasks"].append(task)
