@@ -11,8 +11,9 @@ then the buckling turns and the jump of each, by the sweep's own code
 With ``--window-from docs/data/F{F}_L{L}_summary.csv`` also the post-buckling slope and
 plateau torque of both over the reference's window (its buckling turns + 1 to + 6), by the
 summaries' own weighted fits (``curves``), for replicas of post-buckling points.
-If the errors are honest the z-scores scatter like a unit normal: chi^2 / n near 1
-(with 4 chains per point the errors are themselves uncertain, so |z| up to ~3 is not rare).
+If the errors are honest, z is Student's t with about 6 degrees of freedom (each error from
+4 chains' scatter), not a unit normal: chi^2 / n near 1.5, not 1, and |z| up to ~3 is not
+rare (docs/simulation.md 4.15).
 """
 
 from __future__ import annotations
