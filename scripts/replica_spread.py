@@ -10,8 +10,9 @@ independent ladders (different seeds, same moves and chains).  Printed per quant
 ladder's value with its own error (the scatter of its 4 chains), their mean, the error of
 that mean from the ladders' scatter, s / sqrt(R + 1) (s the standard deviation, ddof 1),
 and beside it the error the chains claim for the mean, sqrt(sum e_i^2) / (R + 1), and the
-chi^2 per degree of freedom of the ladders about their mean with their own errors: near 1
-if the chains' errors are honest.  With three ladders the scatter error is itself
+chi^2 per degree of freedom of the ladders about their mean with their own errors: with
+honest four-chain errors its mean is 1.7 for three ladders (median 0.87; the errors are
+themselves estimates, docs/simulation.md 4.15), not 1.  With three ladders the scatter error is itself
 uncertain by about 50%.
 """
 
