@@ -99,3 +99,8 @@ plectoneme simulate --force 1 --length 1500 --turns 8.5 8.75 9 9.25 9.5 10 10.5 
 # the same session: a replica of the 0.5 pN main ladder's post-buckling points (the slope's
 # window, 4.9-9.9 turns; same moves as F0.5_L750, seed 2029), the slope miss (-7.5%, 3.1 errors); not merged
 plectoneme simulate --force 0.5 --length 750 --turns 4.5 5 5.5 6 6.5 7 8 9 10 --steps 1500000 --equilibrate 400000 --chains 4 --seed 2029 --workers 1 --no-progress --out $RUNS/F0.5_L750_plateau_replica > $RUNS/F0.5_L750_plateau_replica.log 2>&1
+# the same session, 00:33 UTC on, one core each: third ladders (seed 2030) of the 1 pN,
+# 1500 nm and 0.75 pN transitions, whose replicas moved buckling (z = -2.8) and the jump
+# (z = -2.8); not merged
+plectoneme simulate --force 1 --length 1500 --turns 8.5 8.75 9 9.25 9.5 10 10.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2030 --workers 1 --no-progress --out $RUNS/F1_L1500_replica2 > $RUNS/F1_L1500_replica2.log 2>&1
+plectoneme simulate --force 0.75 --length 750 --turns 3.5 3.75 4 4.25 4.5 4.75 5 5.5 6 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2030 --workers 1 --no-progress --out $RUNS/F0.75_L750_replica2 > $RUNS/F0.75_L750_replica2.log 2>&1
