@@ -673,3 +673,19 @@ def test_refusal_during_the_fit_is_quoted_at_the_best_fit(monkeypatch):
         "test: 1 pN is out of this model's range now"
     assert said in res.message and any(said in w for w in res.warnings)
     assert said in res.report()
+
+
+def test_simulator_error_columns_are_said_not_used(tmp_path):
+    # the simulator writes extension_sem_nm / torque_sem_pNnm; a fit to its table without
+    # extension_err_nm is unit-weighted, and the loader says why instead of staying silent
+    f = tmp_path / "sim.csv"
+    f.write_text("force_pN,turns,extension_nm,extension_sem_nm\n2,0,600,0.5\n2,1,598,0.5\n"
+                 "2,2,590,0.6\n")
+    d = load_hat_data(f)
+    assert d.extension_err_nm is None
+    assert any("'extension_sem_nm'" in n and "'extension_err_nm'" in n for n in d.notes)
+    g = tmp_path / "err.csv"
+    g.write_text("force_pN,turns,extension_nm,extension_err_nm,extension_sem_nm\n"
+                 "2,0,600,1,0.5\n2,1,598,1,0.5\n2,2,590,1,0.6\n")
+    e = load_hat_data(g)
+    assert e.extension_err_nm is not None and not any("sem" in n for n in e.notes)

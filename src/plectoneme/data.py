@@ -46,6 +46,10 @@ POSITIVE_COLUMNS: frozenset[str] = frozenset({"force_pN", "extension_err_nm",
 ABSENT_ALLOWED: frozenset[str] = frozenset({"extension_nm", "extension_err_nm",
                                             "torque_pNnm", "torque_err_pNnm"})
 
+#: the simulator's error columns and the error columns of this format they correspond to
+SIMULATOR_ERROR_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("extension_sem_nm", "extension_err_nm"), ("torque_sem_pNnm", "torque_err_pNnm"))
+
 #: data files larger than this are refused
 MAX_FILE_BYTES = 200 * 1024 * 1024
 #: errors must lie in this range (nm or pN nm): 1/err^2 and (x/err)^2 stay finite
@@ -306,6 +310,14 @@ def load_hat_data(path: str | Path) -> HatData:
     arr = {c: np.array(v, dtype=float) for c, v in values.items()}
     row_no = np.array(rows, dtype=int)
     notes: list[str] = []
+    # the simulator's own tables (plectoneme simulate's results.csv, docs/data/*_points.csv)
+    # carry their errors as *_sem_*: not read as errors (a fit weighted by them is another
+    # fit), but said, so that a fit to them is not taken for a weighted one
+    for sem, err in SIMULATOR_ERROR_COLUMNS:
+        if sem in seen and err not in index:
+            notes.append(f"column {sem!r} (the simulator's standard error) is not read as an "
+                         f"error: the error column is {err!r} (rename it to weight the fit "
+                         "by it)")
     # optional columns absent everywhere: drop them
     for c in OPTIONAL_COLUMNS:
         if c in arr and np.all(np.isnan(arr[c])):
