@@ -132,8 +132,16 @@ def use_discrete_wall(degrees: float) -> None:
     """The simulated chain's stretched part with its tangents kept at theta <= DEGREES
     instead of the forward hemisphere: the discrete table's b/A = 0.0606 slice (b = 3 nm at
     Kb = 205, 300 K, the only one the experiments use) rebuilt with that wall (~1-2 min) and
-    put in place of every slice."""
+    put in place of every slice.  Beyond ~95 degrees the discrete chain's ground state falls
+    onto the wall before the buckling torque at 3-4 pN (119 degrees at 2 pN; finding 13):
+    results there are not a stretched state's, and this says so."""
     from plectoneme.simulation.discrete_table import M_MAX, N_M, N_X, X_MAX, X_MIN, slice_delta
+
+    if degrees > 95.0:
+        print(f"dwall {degrees:g}: beyond ~95 degrees the walled chain collapses onto its wall "
+              "near buckling at 3-4 pN (and beyond 119 degrees at 2 pN; docs/models.md, "
+              "finding 13): the results at those forces are not a stretched state's",
+              file=sys.stderr)
     from plectoneme.units import KB_PN_NM_PER_K
 
     x = np.linspace(X_MIN, X_MAX, N_X)
