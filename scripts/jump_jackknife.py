@@ -22,7 +22,7 @@ import math
 import sys
 from pathlib import Path
 
-from plectoneme.simulation.sweep import combine_point, sweep_summary
+from plectoneme.simulation.sweep import clean_json, combine_point, sweep_summary
 
 QUANTS = ("buckling_turns", "jump_nm", "post_buckling_slope_nm_per_turn",
           "torque_overshoot_pNnm")
@@ -71,15 +71,7 @@ def main(argv: list[str] | None = None) -> int:
                       + ", ".join(f"{v:.3f}" for v in vals))
             out.append(row)
     if a.json:
-        def clean(x):  # type: ignore[no-untyped-def]
-            if isinstance(x, float) and not math.isfinite(x):
-                return None
-            if isinstance(x, dict):
-                return {k: clean(v) for k, v in x.items()}
-            if isinstance(x, list):
-                return [clean(v) for v in x]
-            return x
-        Path(a.json).write_text(json.dumps(clean(out), indent=1) + "\n")
+        Path(a.json).write_text(json.dumps(clean_json(out), indent=1) + "\n")
     return 0
 
 

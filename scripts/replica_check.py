@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from plectoneme.curves import PLATEAU_WINDOW_TURNS, _weighted_line, _weighted_mean
-from plectoneme.simulation.sweep import sweep_summary
+from plectoneme.simulation.sweep import clean_json, sweep_summary
 
 QUANT = (("extension_nm", "extension_sem_nm", "extension (nm)"),
          ("torque_pNnm", "torque_sem_pNnm", "torque (pN nm)"),
@@ -131,15 +131,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"{v[0]:.2f} +- {e[0]:.2f} / {v[1]:.2f} +- {e[1]:.2f} "
                   f"(z = {(v[1] - v[0]) / math.hypot(*e):+.1f})")
     if a.json:
-        def clean(x):
-            if isinstance(x, float) and not math.isfinite(x):
-                return None
-            if isinstance(x, dict):
-                return {k: clean(v) for k, v in x.items()}
-            if isinstance(x, list):
-                return [clean(v) for v in x]
-            return x
-        Path(a.json).write_text(json.dumps(clean({"points": rows, "chi2": stats,
+        Path(a.json).write_text(json.dumps(clean_json({"points": rows, "chi2": stats,
                                                   "summaries": summ}), indent=1))
     return 0
 

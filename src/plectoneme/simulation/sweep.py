@@ -185,7 +185,7 @@ def run_ladder_task(task: dict) -> dict:
               "chain": task["chain"], "exchange": xstats,
               "rungs": [_rung_record(r) for r in results]}
     write_text_atomic(out / "chains" / f"{name}.json",
-                      json.dumps(_clean(record), indent=1, sort_keys=True, allow_nan=False))
+                      json.dumps(clean_json(record), indent=1, sort_keys=True, allow_nan=False))
     return record
 
 
@@ -195,15 +195,17 @@ def task_signature(task: dict) -> dict:
     return json.loads(json.dumps({k: task[k] for k in keys}))
 
 
-def _clean(v):
+def clean_json(v):
+    """v with every non-finite float (at any depth) as None and numpy scalars as Python's:
+    what ``json.dumps(..., allow_nan=False)`` takes."""
     if isinstance(v, float) and not math.isfinite(v):
         return None
     if isinstance(v, dict):
-        return {k: _clean(x) for k, x in v.items()}
+        return {k: clean_json(x) for k, x in v.items()}
     if isinstance(v, (list, tuple)):
-        return [_clean(x) for x in v]
+        return [clean_json(x) for x in v]
     if isinstance(v, (np.floating, np.integer)):
-        return _clean(v.item())
+        return clean_json(v.item())
     if isinstance(v, np.bool_):
         return bool(v)
     return v
@@ -292,7 +294,7 @@ def combine_point(records: list[dict], q: int) -> dict:
                      "extension_sem_nm": r.get("extension_sem_nm"),
                      "torque_pNnm": r.get("torque_pNnm"), "p_buckled": r.get("p_buckled")}
                     for rec, r in zip(records, rungs)]
-    return _clean(pt)
+    return clean_json(pt)
 
 
 def sweep_summary(points: list[dict]) -> dict:
