@@ -225,31 +225,39 @@ def test_summary_reason_says_why_there_is_no_buckling(model):
 
 
 def test_points_at_the_end_of_the_torque_range_are_reported():
-    """A thick superhelix (d = 8 nm) has a plateau torque near the stretched state's limit:
-    states inside the fade of eq. (D2c) carry weight there and the result depends on where
-    the range is cut.  Points with p_edge above P_EDGE_WARN get a warning of their own and
-    are kept; above P_EDGE_MAX they are out of range (no-solution, NaN).  At the
-    simulation's d = 4 nm, 2 pN, 0-16 turns nothing is said."""
+    """A thick superhelix has a plateau torque near the stretched state's limit: states
+    inside the fade of eq. (D2c) carry weight there and the result depends on where the
+    range is cut.  Points with p_edge above P_EDGE_WARN get a warning of their own and are
+    kept (d = 6 nm at 3 pN, the simulated chain: buckled from 10.5 turns, its plateau in
+    the fade); above P_EDGE_MAX they are out of range (no-solution, NaN; d = 8 nm at 4 pN,
+    which reaches the limit before it buckles).  At the simulation's d = 4 nm, 2 pN,
+    0-16 turns nothing is said."""
     m = get_model("domains")
     t = np.arange(0.0, 30.01, 0.25)
+    prm = {"diameter": 6.0, "segment_length": 3.0}
+    r = m.solve(3.0, t, prm, with_division=False, states=False)
+    pe = np.nan_to_num(r["p_edge"])
+    kept = (pe > D.P_EDGE_WARN) & (pe <= D.P_EDGE_MAX) & r["ok"] \
+        & (r["free_lambdas"] >= D.MIN_FREE_LAMBDAS) & (r["p_max_domains"] <= D.MAX_DOMAINS_WEIGHT)
+    assert kept.sum() >= 10
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        c = m.curve(3.0, t, prm)
+    texts = [str(w.message) for w in rec if issubclass(w.category, PlectonemeWarning)]
+    assert any("depend on where the range is cut" in x for x in texts)
+    assert np.all(np.isfinite(c.extension_nm[kept]))
     r = m.solve(4.0, t, {"diameter": 8.0}, with_division=False, states=False)
     pe = np.nan_to_num(r["p_edge"])
-    assert np.any((pe > D.P_EDGE_WARN) & (pe <= D.P_EDGE_MAX))
-    assert np.any(pe > D.P_EDGE_MAX)
+    over = (pe > D.P_EDGE_MAX) & r["ok"] & (r["free_lambdas"] >= D.MIN_FREE_LAMBDAS) \
+        & (r["p_max_domains"] <= D.MAX_DOMAINS_WEIGHT)
+    assert over.any()
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
         c = m.curve(4.0, t, {"diameter": 8.0})
     texts = [str(w.message) for w in rec if issubclass(w.category, PlectonemeWarning)]
-    assert any("depend on where the range is cut" in x for x in texts)
     assert any("more than 10% of their weight" in x and "no-solution" in x for x in texts)
-    over = (pe > D.P_EDGE_MAX) & r["ok"] & (r["free_lambdas"] >= D.MIN_FREE_LAMBDAS) \
-        & (r["p_max_domains"] <= D.MAX_DOMAINS_WEIGHT)
-    assert over.any()
     assert np.all(np.isnan(c.extension_nm[over]))
     assert all(c.state[i] == "no-solution" for i in np.flatnonzero(over))
-    kept = (pe > D.P_EDGE_WARN) & (pe <= D.P_EDGE_MAX) & r["ok"] \
-        & (r["free_lambdas"] >= D.MIN_FREE_LAMBDAS) & (r["p_max_domains"] <= D.MAX_DOMAINS_WEIGHT)
-    assert np.all(np.isfinite(c.extension_nm[kept]))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         m.curve(2.0, np.arange(0.0, 16.01, 0.25))
@@ -283,3 +291,39 @@ def test_domains_beyond_the_loop_cut_are_warned(model):
     with warnings.catch_warnings():
         warnings.simplefilter("error", PlectonemeWarning)
         model.curve(2.0, np.arange(0.0, 16.01, 0.5))
+
+
+def test_linking_number_skewness_vanishes_at_zero_turns_and_is_small_in_range(model):
+    """Eq. (D2d): the skewness of a state's linking number at fixed torque, sqrt(kT/2pi)
+    chi'/chi^(3/2), is zero at dLk = 0 (chi is even in the torque) and small wherever the
+    model is validated (DNA, d = 4 nm, 0.5-5 pN, the simulated chain), so the guard on it
+    removes nothing there; the susceptibility ratio of eq. (D2e) is 1 at zero turns."""
+    for F, top in ((0.5, 10.0), (2.0, 16.0), (5.0, 22.0)):
+        r = model.solve(F, np.arange(0.0, top + 0.01, 0.5), {"segment_length": 3.0},
+                        with_division=False, states=False)
+        assert r["lk_skewness"][0] < 1e-9
+        assert abs(r["susceptibility_ratio"][0] - 1.0) < 1e-9
+        assert np.nanmax(r["lk_skewness"]) < 0.5 * D.LK_SKEW_MAX
+        assert np.nanmax(r["susceptibility_ratio"]) < 0.2 * D.SUSCEPTIBILITY_RATIO_MAX
+
+
+def test_collapse_of_the_stretched_state_before_buckling_is_no_solution(model):
+    """At 10 pN with Kb = Kt = 300 pN nm^2 and a thick superhelix (d = 10 nm) the straight
+    state reaches its torque limit (m ~ 0.75) before it buckles: its Lk(tau) turns sharply
+    (skewness up to 1.5) and then its tangents cross into the equator well of eq. (W1')
+    (extension susceptibility up to ~1900 times its zero-torque value, negative at one
+    point), and the hat curve had risen by 45 nm with no warning (scripts/domains_fuzz.py).
+    Those points are now no-solution with a warning that names the two measures."""
+    prm = {"bend_modulus": 300.0, "twist_modulus": 300.0, "diameter": 10.0}
+    t = np.arange(28.0, 40.01, 0.5)
+    r = model.solve(10.0, t, prm, with_division=False, states=False)
+    bad = ~((r["lk_skewness"] <= D.LK_SKEW_MAX) & (r["susceptibility_ratio"] > 0)
+            & (r["susceptibility_ratio"] <= D.SUSCEPTIBILITY_RATIO_MAX))
+    assert bad.sum() >= 5
+    assert np.nanmax(r["lk_skewness"]) > 1.0 and np.nanmin(r["susceptibility_ratio"]) < 0
+    with pytest.warns(PlectonemeWarning, match="skewed by more than 0.25.*susceptibility"):
+        c = model.curve(10.0, t, prm)
+    assert np.all(np.isnan(c.extension_nm[bad]))
+    good = np.isfinite(c.extension_nm)
+    before = good & (t < t[bad][0])
+    assert before.sum() >= 6 and np.all(np.diff(c.extension_nm[before]) < 0)

@@ -231,9 +231,11 @@ def test_trap_keeps_the_models_warnings_for_its_balanced_points():
     # (d = 10 nm: a superhelix the detector cannot see, the model's own warning) are still
     # reported by the model; before, every model warning was dropped once one point had no
     # balance.  (Until 2026-12-24 the test used d = 8 nm, whose balanced points then sat at
-    # the edge of the stretched state's torque range; with eq. W1' the range reaches further.)
+    # the edge of the stretched state's torque range; with eq. W1' the range reaches further.
+    # From the second session of 2026-12-24 the trap's 12 applied turns, whose balance sits
+    # where the straight state collapses (eqs. D2d-D2e), have no balance either; 10 has.)
     m = get_model("domains")
-    turns = np.array([0.0, 4.0, 9.0, 12.0, 30.0])
+    turns = np.array([0.0, 4.0, 8.0, 10.0, 30.0])
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
         c, n_mol = trap_curve(m, 2.0, turns, 50.0, params={"diameter": 10.0})

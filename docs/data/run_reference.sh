@@ -120,3 +120,10 @@ plectoneme simulate --force 4 --length 750 --turns 9.75 10 10.25 10.5 10.75 11 1
 # transition ladders; not merged
 plectoneme simulate --force 3 --length 750 --turns 8 8.5 8.75 9 9.25 9.5 9.75 10 10.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2030 --workers 1 --no-progress --out $RUNS/F3_L750_replica2 > $RUNS/F3_L750_replica2.log 2>&1
 plectoneme simulate --force 4 --length 750 --turns 9.75 10 10.25 10.5 10.75 11 11.25 11.5 12 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2030 --workers 1 --no-progress --out $RUNS/F4_L750_replica2 > $RUNS/F4_L750_replica2.log 2>&1
+# 2026-12-24, second session (04:22 UTC on, one core each): a new condition, F = 5 pN at
+# 750 nm, where the domains model warns that its domains sit beyond the end loop's eq.-18 cut
+# (m > 0.56): the main sweep, its 4x longer transition ladder (seed 2027, as at 3-4 pN), then
+# the post-buckling window at 4x the moves (as F4_L750_plateau)
+plectoneme simulate --force 5 --length 750 --turns 0 2 4 6 8 10 11 11.5 11.75 12 12.25 12.5 12.75 13 13.5 14 15 16 17 18 19 20 --steps 1500000 --equilibrate 400000 --chains 4 --seed 2026 --workers 1 --no-progress --out $RUNS/F5_L750 > $RUNS/F5_L750.log 2>&1
+plectoneme simulate --force 5 --length 750 --turns 11 11.25 11.5 11.75 12 12.25 12.5 12.75 13 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 1 --no-progress --out $RUNS/F5_L750_transition_long > $RUNS/F5_L750_transition_long.log 2>&1
+plectoneme simulate --force 5 --length 750 --turns 13 14 15 16 17 18 19 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2027 --workers 1 --no-progress --out $RUNS/F5_L750_plateau > $RUNS/F5_L750_plateau.log 2>&1

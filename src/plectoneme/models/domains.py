@@ -151,6 +151,22 @@ MAX_DOMAINS_WEIGHT = 0.01
 #: (most of what it reports would be the regulator's)
 P_EDGE_WARN = 1e-3
 P_EDGE_MAX = 0.1
+#: eq. (D2d): a point whose states' linking number at fixed torque is skewed by more than
+#: this (P-weighted |kappa_3| / var^(3/2)) is out of range: the Gaussian (steepest-descent)
+#: step of eq. (D2) from fixed torque to fixed dLk does not hold there.  In range it is
+#: <= 0.09 at 0.5-5 pN for DNA (d = 4 nm) and 0.17 for d = 8 nm at 2 pN; it reaches 1.5-8
+#: where the stretched state nears its torque limit before buckling (10 pN with a thick
+#: superhelix, the coarse discrete chain near its collapse), whose points had risen by up
+#: to 45 nm with no warning (scripts/domains_fuzz.py; docs/models.md, "Range")
+LK_SKEW_MAX = 0.25
+#: eq. (D2e): a point whose stretched part's extension susceptibility d zeta/dF (at fixed
+#: torque, P-weighted over the states) exceeds this many times its zero-torque value, or is
+#: negative, is out of range: the stretched state's tangents are leaving the forward well
+#: of eq. (W1') for the equator's (its collapse, beyond which it is not a stretched chain).
+#: In range the ratio is <= 3.2 at 0.5-8 pN for DNA (d = 4 nm), 5.9 for d = 8 nm and 12 for
+#: d = 10 nm at 2 pN; where the straight state collapses before buckling (10 pN, thick
+#: superhelix) it jumps from ~2 to 75-780 within one turn
+SUSCEPTIBILITY_RATIO_MAX = 25.0
 #: the model's range in force and length (docs/models.md, "Range"): Kb F / kT^2 >= MIN_STRETCH
 #: (F >= 0.21 pN at Kb = 205 pN nm^2, 300 K; below it mean extensions rise with turns) and
 #: L >= MIN_LENGTH_LAMBDAS lambda (two walls' excluded zones 2 x 3.83 lambda plus 4 lambda)
@@ -1176,7 +1192,8 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     ext_s = ext_s - 0.5 * kT * (chi_F / chi - dlnchi * lk_F / chi)
     ext_s = np.where(inside, ext_s, 0.0)
     ls = p.length - LL - nn * ell_s
-    var_in = kT * np.maximum(ls, 0.0) * lin(T["dzeta_dF"])
+    dzeta = lin(T["dzeta_dF"])
+    var_in = kT * np.maximum(ls, 0.0) * dzeta
     ext = (P * ext_s).sum(axis=0)
     var = (P * (var_in + ext_s**2)).sum(axis=0) - ext**2
     torque = (P * torque_state).sum(axis=0)
@@ -1221,11 +1238,25 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         "free_lambdas": np.where(ok, (P * lfree[:, None]).sum(axis=0) / lam, nan),
         "p_max_domains": np.where(ok, (P * (n[:, None] >= MAX_DOMAINS)).sum(axis=0), nan),
         "p_edge": np.where(ok, (P * fading).sum(axis=0), nan),
+        # eq. (D2e): the stretched part's extension susceptibility d zeta/dF at the states'
+        # torques over its value at zero torque, P-weighted (negative: unstable)
+        "susceptibility_ratio": np.where(ok, (P * dzeta).sum(axis=0) / float(T["dzeta_dF"][0]),
+                                         nan),
+        # eq. (D2d): the skewness of each state's linking number at fixed torque,
+        # kappa_3 / var^(3/2) = sqrt(kT/2pi) chi' / chi^(3/2) (var = kT chi / 2pi, kappa_3 =
+        # (kT/2pi)^2 chi'), P-weighted |.|: the Gaussian step of eq. (D2) needs it small
+        "lk_skewness": np.where(ok, (P * np.abs(math.sqrt(kT / TWO_PI) * dlnchi
+                                                / np.sqrt(chi))).sum(axis=0), nan),
         # domains whose end loop is beyond the eq.-18 cut's range (its length held there)
         "p_loop_beyond_cut": np.where(
             ok, (P * ((nn > 0) & inside & (ts > 2.0 * float(LOOP_CUT_M[-1])
                                             * math.sqrt(p.bend_modulus * F)))).sum(axis=0), nan),
     }
+    # the straight state's extension at zero torque (the envelope term of eq. D2b; the
+    # fixed-dLk correction adds 0.002-1.2 nm at dLk = 0): no point of a hat curve is longer
+    # by more than kT/F (_mark_out_of_range)
+    out["_ext_zero_torque_nm"] = np.full(turns.shape, float(T["aF"][0]))
+    out["_kT_pNnm"] = np.full(turns.shape, kT)
     if states:  # for distributions
         out.update({"_P": P, "_ext_state": ext_s, "_var_state": var_in, "_n": n, "_Lp": Lp,
                     "_torque_state": torque_state, "_detected_state": q})
@@ -1424,12 +1455,21 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
     short = r["ok"] & ~(r["free_lambdas"] >= MIN_FREE_LAMBDAS)
     capped = r["ok"] & ~short & ~(r["p_max_domains"] <= MAX_DOMAINS_WEIGHT)
     edge = r["ok"] & ~short & ~capped & ~(r["p_edge"] <= P_EDGE_MAX)
+    chi_z = r.get("susceptibility_ratio", np.ones(t.shape))
+    skewed = r["ok"] & ~short & ~capped & ~edge & ~((r.get("lk_skewness", np.zeros(t.shape))
+                                                      <= LK_SKEW_MAX)
+                                                     & (chi_z > 0.0)
+                                                     & (chi_z <= SUSCEPTIBILITY_RATIO_MAX))
+    edge_or_skewed = edge | skewed
+    kT_over_F = float(r["_kT_pNnm"][0]) / force if "_kT_pNnm" in r else 0.0
+    ext_top = r.get("_ext_zero_torque_nm", np.full(t.shape, np.inf)) + kT_over_F
     with np.errstate(invalid="ignore"):
         sane = (np.isfinite(r["extension_nm"]) & (r["extension_nm"] > 0.0)
-                & (r["extension_nm"] <= length * (1.0 + 1e-9)) & (r["torque_pNnm"] >= -1e-6))
-    wrong = r["ok"] & ~short & ~capped & ~edge & ~sane
-    near = r["ok"] & ~short & ~capped & ~edge & ~wrong & (r["p_edge"] > P_EDGE_WARN)
-    short = short | capped | edge | wrong
+                & (r["extension_nm"] <= length * (1.0 + 1e-9)) & (r["torque_pNnm"] >= -1e-6)
+                & (r["extension_nm"] <= ext_top))
+    wrong = r["ok"] & ~short & ~capped & ~edge_or_skewed & ~sane
+    near = r["ok"] & ~short & ~capped & ~edge_or_skewed & ~wrong & (r["p_edge"] > P_EDGE_WARN)
+    short = short | capped | edge_or_skewed | wrong
     bad = ~r["ok"] | short
     if near.any():  # a warning of its own: these points are kept
         pct = 100 * float(np.max(r["p_edge"][near]))
@@ -1453,6 +1493,8 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
             "superhelix)"), stacklevel=3)
     if not bad.any():
         return
+    skew_max = float(np.max(r["lk_skewness"][skewed])) if skewed.any() else math.nan
+    chi_max = float(np.max(np.abs(chi_z[skewed]))) if skewed.any() else math.nan
     ok = r["ok"] & ~short
     for k, v in r.items():
         if not k.startswith("_") and k != "ok" and isinstance(v, np.ndarray) \
@@ -1465,6 +1507,16 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
                      "turns came out unphysical (mean extension outside (0, L] or a torque of "
                      "the wrong sign: the stretched chain's table is beyond its smooth range "
                      "there, as for the coarse discrete chain, b/(Kb/kT) near 0.1, at high force)")
+    if skewed.any():
+        parts.append(f"{int(skewed.sum())} point(s) from {float(np.min(np.abs(t[skewed]))):g} "
+                     f"turns have states whose linking number at fixed torque is skewed by more "
+                     f"than {LK_SKEW_MAX:g} (up to {skew_max:.2g}; eq. D2d: the Gaussian step "
+                     "from fixed torque to fixed turns fails) or whose stretched part's "
+                     "extension susceptibility is negative or more than "
+                     f"{SUSCEPTIBILITY_RATIO_MAX:g} times its zero-torque value (up to "
+                     f"{chi_max:.3g}; eq. D2e: its tangents leave the forward well), as where "
+                     "the stretched state nears its torque limit before buckling (high force, "
+                     "a thick superhelix)")
     if edge.any():
         parts.append(f"{int(edge.sum())} point(s) from {float(np.min(np.abs(t[edge]))):g} turns "
                      f"put more than {100 * P_EDGE_MAX:g}% of their weight on states at the end "
@@ -1473,7 +1525,7 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
     if capped.any():
         parts.append(f"{int(capped.sum())} point(s) from {float(np.min(np.abs(t[capped]))):g} "
                      f"turns need more than the model's {MAX_DOMAINS} domains")
-    short = short & ~capped & ~edge & ~wrong
+    short = short & ~capped & ~edge_or_skewed & ~wrong
     if short.any():
         parts.append(f"{int(short.sum())} point(s) from {float(np.min(np.abs(t[short]))):g} turns "
                      f"leave less than {MIN_FREE_LAMBDAS:g} lambda = "
