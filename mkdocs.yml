@@ -22,6 +22,7 @@ nav:
       - plectoneme figures: guide/figures.md
       - Data format: data-format.md
       - Models: models.md
+      - "domains: history and findings": domains-history.md
       - Which model to trust: accuracy.md
   - Notes on the paper: paper-notes.md
   - Simulation:

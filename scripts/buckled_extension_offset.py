@@ -11,7 +11,7 @@ their writhe (the twist from the state torque: dLk - tau L / (2 pi Kt)) and exte
 difference simulation - model at equal writhe is printed per bin, for the model without the
 neck term (its own constants, 0.580 and -1.54 kT) and with it (the default), beside the neck
 term's own extension per domain, (3/2) kT / F; and the same offset with each chain binned
-alone, mean and standard error of the chains (the error the docs quote).  A diagnostic (docs/models.md, finding 7),
+alone, mean and standard error of the chains (the error the docs quote).  A diagnostic (docs/domains-history.md, finding 7),
 not a fit.
 """
 

@@ -11,7 +11,7 @@ summed span, which exceeds a domain's contour by 15-20 nm, docs/models.md), agai
 domains model of the simulated chain (segment 3 nm) at the same point: its buckled
 (detected) and unbuckled states' torque from its per-state torques, their writhe from the
 same relation, and its mean detected contour given buckled.  A diagnostic of the jump miss
-(docs/models.md, finding 6), not a fit.
+(docs/domains-history.md, finding 6), not a fit.
 """
 
 from __future__ import annotations

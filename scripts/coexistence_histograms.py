@@ -19,7 +19,7 @@ narrow peaks has little weight there; configurations between straight and plecto
 (a backward tangent, a curl, a short domain) fill it.  The simulation's error is the
 scatter of its independent chains (per-chain histograms of RUNS_DIR/NAME*/chains/*.json,
 standard error of the mean of the chains; absent without the raw runs).  Used in
-docs/models.md ("domains", what the states are made of).
+docs/domains-history.md ("What the states are made of").
 """
 
 from __future__ import annotations

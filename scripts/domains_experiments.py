@@ -54,7 +54,7 @@ curves below), and prints the six summary quantities at 1-4 pN
   configurations, so Lk(tau) is not monotone and the torque curves break;
 * ``curls``: curls (n = 1, Lp = 0, the loop alone) without the neck's contact factor
   (D4) and its extension; MODE 0 as the first cell of the Lp integral, MODE 1 as a discrete
-  state with weight Lfree / lambda (docs/models.md, finding 9);
+  state with weight Lfree / lambda (docs/domains-history.md, finding 9);
 * ``geo``: instead of the neck term, each domain gives back DZ nm of extension with free
   energy -F DZ (a force-independent offset);
 * ``measure``: W_n's measure lambda^(-POWER n) instead of lambda^(-2n) (the two zero-mode

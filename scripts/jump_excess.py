@@ -1,4 +1,4 @@
-"""How the domains model's jump excess depends on force and length (docs/models.md, finding 12).
+"""How the domains model's jump excess depends on force and length (docs/domains-history.md, finding 12).
 
     PYTHONPATH=src python scripts/jump_excess.py [docs/figures/validation_table.json] [--json OUT]
 

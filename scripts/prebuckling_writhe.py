@@ -8,7 +8,7 @@ chains) against the domains model's (the model of the simulated chain, segment 3
 of its stretched part's, its loops' and its superhelices' writhe from ``Domains.solve``),
 their ratio, the simulation's torque and m = tau / (2 sqrt(Kb F)) there, and
 a = Kb F / kT^2.  The model's stretched part keeps its tangents in the forward hemisphere
-(eq. W1's wall); the simulated chain does not (docs/models.md, findings 2, 8, 11, 13).
+(eq. W1's wall); the simulated chain does not (docs/domains-history.md, findings 2, 8, 11, 13).
 ``--walls 90 102 114 127``: beside it, the bare stretched part's writhe L w_s(tau) at the
 simulation's torque, from the simulated chain's transfer matrix
 (``simulation.reference.discrete_twisted_ln_lambda``) with the wall at those angles: an

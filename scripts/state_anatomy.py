@@ -76,7 +76,7 @@ def classify(directory: str, segment_length: float) -> dict:
                              "extension_nm": float(z[sel].mean()) if sel.any() else None,
                              "writhe_turns": float(wr[sel].mean()) if sel.any() else None}
     # the contact-free unbuckled samples by their most backward tangent: how far the
-    # excursions go (docs/models.md, finding 8: at 0.5 pN a quarter of them pass the top
+    # excursions go (docs/domains-history.md, finding 8: at 0.5 pN a quarter of them pass the top
     # of the stretched state's barrier, cos(theta*) = 2 m - 1)
     free = (nd == 0) & (nl == 0)
     edges = (-1.0, -0.7, -0.3, 0.0, 0.2, 0.5, 1.0)

@@ -9,7 +9,7 @@ buckled states' mean extensions (the detector's split, docs/models.md "What coun
 buckled"), the total writhe and the torque, beside the model of the simulated chain
 (segment 3 nm, the calibrated constants) at the same turns, computed by
 ``domains.solve(..., states=False)`` (writhe: the stretched part's, the superhelices' and
-the loops' shares of dLk).  Used in docs/models.md, finding 8.
+the loops' shares of dLk).  Used in docs/domains-history.md, finding 8.
 """
 
 from __future__ import annotations

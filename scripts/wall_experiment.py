@@ -2,7 +2,7 @@
 
     PYTHONPATH=src:scripts python scripts/wall_experiment.py DEGREES
 
-An experiment on the stretched part's wall (docs/models.md, finding 13), not the model:
+An experiment on the stretched part's wall (docs/domains-history.md, finding 13), not the model:
 ``domains_experiments.use_discrete_wall`` rebuilds the discrete table's slice with the
 tangents kept at theta <= DEGREES (~1-2 min), then the summaries (0.05-turn grid to 16 turns)
 and the torque at 2, 3, 3.5, 4 turns at 0.5, 0.75 and 1 pN, with the default constants (no

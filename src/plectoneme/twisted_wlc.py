@@ -20,7 +20,7 @@ is 1.33 times the expansion's (tests/test_twisted_wlc.py).
 The potential -(u^2/2) tan^2(theta/2) is unbounded below at theta = pi: Fuller's formula
 relative to the force fails for tangents that turn about the south pole (a stretch of chain
 pointing backward gains 2 turns of writhe per turn of its tangent, which its Gauss writhe
-does not; docs/models.md, finding 14).  Until 2026-12-24 the stretched state was therefore
+does not; docs/domains-history.md, finding 14).  Until 2026-12-24 the stretched state was therefore
 cut at a wall, the forward hemisphere, psi(pi/2) = 0.  Now (``GAUGE = "nearer"``) the
 writhe density of a tangent in the backward hemisphere is Fuller's relative to -z,
 (-1 - cos theta) phi' / (2 pi), which differs from the forward one's by the pure gauge

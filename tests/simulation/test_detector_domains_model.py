@@ -149,7 +149,7 @@ def test_separation_rms_is_the_spectrum_integral():
 
 def test_separation_rms_has_the_simulated_force_dependence():
     # the simulated superhelices' spread (docs/figures/anatomy/superhelix_geometry.json,
-    # finding 10 of docs/models.md: interquartile range / 1.349 of the strands' separation in
+    # finding 10 of docs/domains-history.md: interquartile range / 1.349 of the strands' separation in
     # detected domains, 3.81, 1.86, 0.96, 0.59 nm at 0.5, 1, 2, 4 pN) falls 6.5-fold over
     # 0.5-4 pN; eq. (D5), no constant of its own, falls as much and is 0.65-0.85 of it (the
     # fast, in-tube fluctuations are the confinement term's, not in D5)

@@ -37,7 +37,7 @@ def _direct_f(F: float, tau: float, b: float, Kb: float = KB) -> float:
 def test_shipped_table_matches_its_builder():
     t = W._discrete_table()
     assert np.allclose(t["b_over_A"], B_OVER_A)
-    # the whole sphere with the nearer pole's writhe (docs/models.md, finding 14)
+    # the whole sphere with the nearer pole's writhe (docs/domains-history.md, finding 14)
     assert float(t["wall_cos"]) == WALL_COS == -1.0 and str(t["gauge"]) == GAUGE == "nearer"
     k, i, j = 2, 20, 30          # slice b/A = 0.0606, one node
     boa = float(t["b_over_A"][k])
@@ -121,7 +121,7 @@ def test_domains_pre_buckling_torque_is_the_simulations():
 
 
 def test_pre_buckling_writhe_at_low_force_is_the_simulations():
-    """docs/models.md, finding 14: with the stretched part on the whole sphere and each bond's
+    """docs/domains-history.md, finding 14: with the stretched part on the whole sphere and each bond's
     writhe from the nearer pole, the domains model holds the simulated molecule's writhe
     before buckling at 0.5 pN (reference sweep docs/data/F0.5_L750_points.csv: 0.540 and
     0.622 turns at 2.5 and 2.75 turns), where the forward hemisphere's bare stretched part

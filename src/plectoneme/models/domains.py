@@ -516,7 +516,7 @@ def superhelix_fluctuation(tau: np.ndarray, radius: np.ndarray, Kb: float, kT: f
     free energy of the fast fluctuations at a given local gap (Odijk), so it is the
     potential of the slow ones; no new constant. f'' from central differences of the
     alpha-minimised energy (step 1e-3 of 2r*). Against the simulated superhelices
-    (docs/models.md, finding 10): 2.63, 1.37, 0.77, 0.47 nm at 0.5, 1, 2, 4 pN against the
+    (docs/domains-history.md, finding 10): 2.63, 1.37, 0.77, 0.47 nm at 0.5, 1, 2, 4 pN against the
     interquartile range / 1.349 of the simulated separations, 3.8, 1.9, 0.96, 0.59 nm.
     """
     tau = np.asarray(tau, float)

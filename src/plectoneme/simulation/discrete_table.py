@@ -35,7 +35,7 @@ from .reference import discrete_twisted_ln_lambda
 #: slices in b / A (A / b = 25, 20, 16.5, 13.3, 10): Kb = 205 pN nm^2 at 300 K with b = 3 nm
 #: is b/A = 0.0606; the range holds b = 3 nm for Kb from 125 to 310 pN nm^2
 B_OVER_A = (0.04, 0.05, 0.0606, 0.075, 0.1)
-#: the transfer matrix's domain and writhe (docs/models.md, finding 14): the whole sphere,
+#: the transfer matrix's domain and writhe (docs/domains-history.md, finding 14): the whole sphere,
 #: each bond's writhe from the nearer pole (until 2026-12-24: the forward hemisphere,
 #: wall_cos = 0, with the north pole's)
 WALL_COS, GAUGE = -1.0, "nearer"
