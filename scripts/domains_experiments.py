@@ -55,6 +55,15 @@ curves below), and prints the six summary quantities at 1-4 pN
 * ``curls``: curls (n = 1, Lp = 0, the loop alone) without the neck's contact factor
   (D4) and its extension; MODE 0 as the first cell of the Lp integral, MODE 1 as a discrete
   state with weight Lfree / lambda (docs/domains-history.md, finding 9);
+* ``instanton``: curls (n = 1, Lp = 0) as a discrete state with the Gaussian weight of
+  the Coyne loop on the simulated chain (``scripts/curl_weight.py``: its energy, its
+  fluctuation determinant and its two zero modes; an absolute weight per length, no
+  loop_free_energy and no neck factor), evaluated at m = M (the torque's m at which the
+  weight is taken; its slope in the torque, <= 0.09 turns of writhe per curl at 0.5 pN,
+  is left out), its extension partner kT d ln w / dF from F (1 +- 0.05); detected and
+  undetected domains with Lp > 0 keep the model's weight (finding 16);
+* ``noneck 1``: the model without the neck term (eq. D4) for every domain (with
+  ``instanton``: the curls' weight derived, the domains' as before eq. D4);
 * ``geo``: instead of the neck term, each domain gives back DZ nm of extension with free
   energy -F DZ (a force-independent offset);
 * ``measure``: W_n's measure lambda^(-POWER n) instead of lambda^(-2n) (the two zero-mode
@@ -214,6 +223,56 @@ def use_curls(mode: float) -> None:
     else:
         src = src.replace(a, """                  + n * ln_neck - np.where(Lp > 0, 0.0, ln_neck) + np.log(wq[ok]))""")
         src = src.replace(b, f"""             - {curl} * kT * (NECK_POWER if p.neck else 0.0) / F
+""" + b)
+    exec(compile(src, D.__file__, "exec"), D.__dict__)  # noqa: S102
+
+
+def use_instanton(m_ref: float) -> None:
+    """Curls with the Gaussian weight of the Coyne loop (scripts/curl_weight.py), see the
+    module docstring.  Patches the model's source in this process."""
+    import functools
+
+    import curl_weight as CW
+
+    @functools.lru_cache(maxsize=None)
+    def delta(F: float, tau: float, Kb: float, T: float, b: float, lfe: float,
+              c: float) -> float:
+        """ln(instanton weight per nm) + C/kT at torque tau: what ln W of the curl must be
+        so that ln W - C/kT is the instanton's (per nm of position)."""
+        r = CW.curl(F, tau / (2.0 * math.sqrt(Kb * F)), kb=Kb, T=T, b=b if b > 0 else 3.0)
+        p = D.DomainParams(F, 750.0, Kb, 431.0, T, 4.0, c, lfe, 0.0, "exact", "fluctuating",
+                           b, True)
+        tab = D.tables(p)
+        Cv = float(np.interp(tau, tab["tau"], tab["C"]))
+        return r["ln_weight_per_bond"] - math.log(r["b_over_lambda"] * math.sqrt(Kb / F)) \
+            + Cv / p.kT
+
+    def args(p, F):
+        tau = round(2.0 * m_ref * math.sqrt(p.bend_modulus * p.force), 9)
+        return (round(F, 9), tau, p.bend_modulus, p.temperature, p.segment_length,
+                p.loop_free_energy, p.confinement)
+
+    def curl_lnw(p) -> float:
+        return delta(*args(p, p.force))
+
+    def curl_dlnw_dF(p) -> float:  # at fixed torque
+        F = p.force
+        return (delta(*args(p, F * 1.05)) - delta(*args(p, F * 0.95))) / (0.1 * F)
+
+    D._curl_lnw = curl_lnw
+    D._curl_dlnw_dF = curl_dlnw_dF
+    src = Path(D.__file__).read_text()
+    c = """        if n >= 2:
+            lw = np.where(Lp > 0, lw, -np.inf)"""
+    b = """             + kT * nn * ((0.5 * MEASURE_LAMBDA_POWER + (NECK_POWER if p.neck else 0.0)) / F"""
+    if src.count(c) != 1 or src.count(b) != 1:
+        raise SystemExit("instanton: the model's source has changed; update the patch")
+    src = src.replace(c, c + """
+        else:  # experiment: the curl as a discrete state with the instanton's weight
+            lw = np.where(Lp > 0, lw, np.log(fr) + _curl_lnw(p))""")
+    curl = "((nn == 1) & (LL == 0))"
+    src = src.replace(b, f"""             + {curl} * (kT * _curl_dlnw_dF(p) - kT * (0.5 * MEASURE_LAMBDA_POWER
+                              + (NECK_POWER if p.neck else 0.0)) / F)
 """ + b)
     exec(compile(src, D.__file__, "exec"), D.__dict__)  # noqa: S102
 
@@ -469,7 +528,7 @@ def main(argv: list[str]) -> int:
     # one experiment or several in a row (e.g. ``wall 100 lnlp 2 10``): each takes its
     # numbers up to the next experiment's name
     known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure", "dwall", "geo",
-             "dbarrier", "curls", "dgauge")
+             "dbarrier", "curls", "dgauge", "instanton", "noneck")
     if not argv or argv[0] not in known:
         print(__doc__)
         return 2
@@ -496,6 +555,10 @@ def main(argv: list[str]) -> int:
             use_discrete_barrier(args[0])
         elif name == "curls":
             use_curls(args[0])
+        elif name == "instanton":
+            use_instanton(args[0])
+        elif name == "noneck":  # every domain without the neck term of eq. (D4)
+            D.Domains.__init__.__defaults__ = ("exact", "fluctuating", not args[0])
         elif name == "geo":
             use_geometric_offset(args[0])
         elif name == "lnlp":

@@ -127,3 +127,7 @@ plectoneme simulate --force 4 --length 750 --turns 9.75 10 10.25 10.5 10.75 11 1
 plectoneme simulate --force 5 --length 750 --turns 0 2 4 6 8 10 11 11.5 11.75 12 12.25 12.5 12.75 13 13.5 14 15 16 17 18 19 20 --steps 1500000 --equilibrate 400000 --chains 4 --seed 2026 --workers 1 --no-progress --out $RUNS/F5_L750 > $RUNS/F5_L750.log 2>&1
 plectoneme simulate --force 5 --length 750 --turns 11 11.25 11.5 11.75 12 12.25 12.5 12.75 13 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 1 --no-progress --out $RUNS/F5_L750_transition_long > $RUNS/F5_L750_transition_long.log 2>&1
 plectoneme simulate --force 5 --length 750 --turns 13 14 15 16 17 18 19 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2027 --workers 1 --no-progress --out $RUNS/F5_L750_plateau > $RUNS/F5_L750_plateau.log 2>&1
+# the same session, 05:09 UTC on, one core: the 5 pN transition ladder at 6e6 moves did not
+# equilibrate (straight- and buckled-start chains disagree at 11-12.5 turns, chains
+# inconsistent), so a 3x longer ladder over its middle (collect.py applies it last)
+plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --steps 18000000 --equilibrate 3000000 --chains 4 --seed 2028 --workers 1 --no-progress --out $RUNS/F5_L750_transition_xl > $RUNS/F5_L750_transition_xl.log 2>&1
