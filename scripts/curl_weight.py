@@ -192,7 +192,7 @@ def curl(force: float, m: float, kb: float = 205.0, T: float = 300.0, b: float =
     kT = KB_PN_NM_PER_K * T
     lam = math.sqrt(kb / force)
     tau = 2.0 * m * math.sqrt(kb * force)
-    n = int(round(window * lam / b))
+    n = round(window * lam / b)
     ch = Chain(force, tau, kb, kT, b, n)
     best = None
     for sign in (1.0, -1.0):
@@ -208,7 +208,7 @@ def curl(force: float, m: float, kb: float = 205.0, T: float = 300.0, b: float =
     e0 = ch.energy(t0)
     _, H, E = ch.local(t)
     _, H0, _ = ch.local(t0)
-    w, V = np.linalg.eigh(0.5 * (H + H.T))
+    w = np.linalg.eigvalsh(0.5 * (H + H.T))
     w0 = np.linalg.eigvalsh(0.5 * (H0 + H0.T))
     # the zero modes' generators in the same coordinates
     rot = np.cross(np.array([0.0, 0.0, 1.0]), t)               # d t / d alpha

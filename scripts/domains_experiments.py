@@ -234,7 +234,7 @@ def use_instanton(m_ref: float) -> None:
 
     import curl_weight as CW
 
-    @functools.lru_cache(maxsize=None)
+    @functools.cache
     def delta(F: float, tau: float, Kb: float, T: float, b: float, lfe: float,
               c: float) -> float:
         """ln(instanton weight per nm) + C/kT at torque tau: what ln W of the curl must be
