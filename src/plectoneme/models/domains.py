@@ -82,7 +82,7 @@ P_LOOP_BEYOND_WARN = 0.1
 
 #: s1 / lambda of the Coyne solution (z2 = z3 = 1, z1 = 2 m^2 - 1) cut at the local minimum
 #: of X^2 + Z^2 (Purohit eq. 18), from plectoneme.cut_point (checked in tests/test_domains.py).
-#: Beyond m = 0.56 there is no such minimum; the last value is held there.
+#: Beyond m = 0.56 there is no such minimum; loop_cut continues the fit linearly (C1) from there.
 LOOP_CUT_M = np.array([0.0, 0.02, 0.04, 0.06, 0.08, 0.10, 0.12, 0.14, 0.16, 0.18, 0.20, 0.22,
                        0.24, 0.26, 0.28, 0.30, 0.32, 0.34, 0.36, 0.38, 0.40, 0.42, 0.44, 0.46,
                        0.48, 0.50, 0.52, 0.54, 0.56])
@@ -1247,7 +1247,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         # (kT/2pi)^2 chi'), P-weighted |.|: the Gaussian step of eq. (D2) needs it small
         "lk_skewness": np.where(ok, (P * np.abs(math.sqrt(kT / TWO_PI) * dlnchi
                                                 / np.sqrt(chi))).sum(axis=0), nan),
-        # domains whose end loop is beyond the eq.-18 cut's range (its length held there)
+        # domains whose end loop is beyond the eq.-18 cut's range (its length extrapolated)
         "p_loop_beyond_cut": np.where(
             ok, (P * ((nn > 0) & inside & (ts > 2.0 * float(LOOP_CUT_M[-1])
                                             * math.sqrt(p.bend_modulus * F)))).sum(axis=0), nan),
@@ -1488,8 +1488,8 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
             f"domains at F = {force:g} pN: {int(beyond.sum())} point(s) from "
             f"{float(np.min(np.abs(t[beyond]))):g} turns put up to {pct:.3g}% of their weight "
             f"on domains whose torque is beyond m = {float(LOOP_CUT_M[-1]):g} (tau / (2 sqrt(Kb "
-            "F))), where the end loop's eq.-18 cut does not exist and its length is held at "
-            "the last value: these points rest on that extrapolation (high force, a thick "
+            "F))), where the end loop's eq.-18 cut does not exist and its length is continued "
+            "linearly from there: these points rest on that extrapolation (high force, a thick "
             "superhelix)"), stacklevel=3)
     if not bad.any():
         return
