@@ -163,9 +163,10 @@ LK_SKEW_MAX = 0.25
 #: torque, P-weighted over the states) exceeds this many times its zero-torque value, or is
 #: negative, is out of range: the stretched state's tangents are leaving the forward well
 #: of eq. (W1') for the equator's (its collapse, beyond which it is not a stretched chain).
-#: In range the ratio is <= 3.2 at 0.5-8 pN for DNA (d = 4 nm), 5.9 for d = 8 nm and 12 for
-#: d = 10 nm at 2 pN; where the straight state collapses before buckling (10 pN, thick
-#: superhelix) it jumps from ~2 to 75-780 within one turn
+#: In range the ratio is <= 2.6 at 0.5-5 pN for DNA (d = 4 nm, the simulated chain), 3.3 at
+#: 8 pN (continuum), 5.3 for d = 8 nm at 2 pN; where the straight state collapses before
+#: buckling (10 pN, thick superhelix) it jumps from ~2 to 75-1900 within one turn, and a
+#: thick superhelix at the stretched state's limit (d = 10 nm, 2 pN, continuum) reaches 35
 SUSCEPTIBILITY_RATIO_MAX = 25.0
 #: the model's range in force and length (docs/models.md, "Range"): Kb F / kT^2 >= MIN_STRETCH
 #: (F >= 0.21 pN at Kb = 205 pN nm^2, 300 K; below it mean extensions rise with turns) and
@@ -1504,8 +1505,9 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
     parts = []
     if wrong.any():
         parts.append(f"{int(wrong.sum())} point(s) from {float(np.min(np.abs(t[wrong]))):g} "
-                     "turns came out unphysical (mean extension outside (0, L] or a torque of "
-                     "the wrong sign: the stretched chain's table is beyond its smooth range "
+                     "turns came out unphysical (mean extension outside (0, L] or more than "
+                     "kT/F above the straight chain's at zero turns, or a torque of the wrong "
+                     "sign: the stretched chain's table is beyond its smooth range "
                      "there, as for the coarse discrete chain, b/(Kb/kT) near 0.1, at high force)")
     if skewed.any():
         parts.append(f"{int(skewed.sum())} point(s) from {float(np.min(np.abs(t[skewed]))):g} "
