@@ -133,5 +133,5 @@ plectoneme simulate --force 5 --length 750 --turns 13 14 15 16 17 18 19 --steps 
 plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --steps 18000000 --equilibrate 3000000 --chains 4 --seed 2028 --workers 1 --no-progress --out $RUNS/F5_L750_transition_xl > $RUNS/F5_L750_transition_xl.log 2>&1
 # the same session, 05:31 UTC on, the other core: a replica of that ladder (seed 2029; not merged)
 plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --steps 18000000 --equilibrate 3000000 --chains 4 --seed 2029 --workers 1 --no-progress --out $RUNS/F5_L750_transition_xl_replica > $RUNS/F5_L750_transition_xl_replica.log 2>&1
-# the same session, 06:17 UTC on, both cores: a second replica of it (seed 2030; not merged)
+# the same session, 06:17 UTC on, both cores: a second replica of it (seed 2030; not merged; 24 min)
 plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --steps 18000000 --equilibrate 3000000 --chains 4 --seed 2030 --workers 2 --no-progress --out $RUNS/F5_L750_transition_xl_replica2 > $RUNS/F5_L750_transition_xl_replica2.log 2>&1
