@@ -1253,11 +1253,10 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
             ok, (P * ((nn > 0) & inside & (ts > 2.0 * float(LOOP_CUT_M[-1])
                                             * math.sqrt(p.bend_modulus * F)))).sum(axis=0), nan),
     }
-    # the straight state's extension at zero torque (the envelope term of eq. D2b; the
-    # fixed-dLk correction adds 0.002-1.2 nm at dLk = 0): no point of a hat curve is longer
-    # by more than kT/F (_mark_out_of_range)
-    out["_ext_zero_torque_nm"] = np.full(turns.shape, float(T["aF"][0]))
-    out["_kT_pNnm"] = np.full(turns.shape, kT)
+    # the longest a point may be: the straight state's extension at zero torque (the
+    # envelope term of eq. D2b; the fixed-dLk correction adds 0.002-1.2 nm at dLk = 0) plus
+    # kT/F (_mark_out_of_range)
+    out["_ext_top_nm"] = np.full(turns.shape, float(T["aF"][0]) + kT / F)
     if states:  # for distributions
         out.update({"_P": P, "_ext_state": ext_s, "_var_state": var_in, "_n": n, "_Lp": Lp,
                     "_torque_state": torque_state, "_detected_state": q})
@@ -1462,8 +1461,7 @@ def _mark_out_of_range(r: dict[str, np.ndarray], t: np.ndarray, force: float,
                                                      & (chi_z > 0.0)
                                                      & (chi_z <= SUSCEPTIBILITY_RATIO_MAX))
     edge_or_skewed = edge | skewed
-    kT_over_F = float(r["_kT_pNnm"][0]) / force if "_kT_pNnm" in r else 0.0
-    ext_top = r.get("_ext_zero_torque_nm", np.full(t.shape, np.inf)) + kT_over_F
+    ext_top = r.get("_ext_top_nm", np.full(t.shape, np.inf))
     with np.errstate(invalid="ignore"):
         sane = (np.isfinite(r["extension_nm"]) & (r["extension_nm"] > 0.0)
                 & (r["extension_nm"] <= length * (1.0 + 1e-9)) & (r["torque_pNnm"] >= -1e-6)
