@@ -8,11 +8,12 @@
     PYTHONPATH=src python scripts/domains_experiments.py dgauge DEGREES
     PYTHONPATH=src python scripts/domains_experiments.py dbarrier MODE
     PYTHONPATH=src python scripts/domains_experiments.py curls MODE
+    PYTHONPATH=src python scripts/domains_experiments.py instanton M | install M
     PYTHONPATH=src python scripts/domains_experiments.py floor NM
     PYTHONPATH=src python scripts/domains_experiments.py family FORCE TORQUE
     PYTHONPATH=src python scripts/domains_experiments.py measure POWER
     PYTHONPATH=src python scripts/domains_experiments.py fitp [DATA_DIR]
-    PYTHONPATH=src python scripts/domains_experiments.py needed [DATA_DIR] [--no-neck]
+    PYTHONPATH=src python scripts/domains_experiments.py needed [DATA_DIR] [--no-neck] [--instanton M]
     PYTHONPATH=src python scripts/domains_experiments.py wall 100 lnlp 2   (several at once)
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
@@ -62,6 +63,10 @@ curves below), and prints the six summary quantities at 1-4 pN
   weight is taken; its slope in the torque, <= 0.09 turns of writhe per curl at 0.5 pN,
   is left out), its extension partner kT d ln w / dF from F (1 +- 0.05); detected and
   undetected domains with Lp > 0 keep the model's weight (finding 16);
+* ``install``: as ``instanton``, and every domain with a superhelix carries the same
+  computed weight for its end loop in place of the model's exp(-C/kT)/lambda (the neck
+  factor, the Lp measure 1/lambda and loop_free_energy, now the junction's constant, kept;
+  finding 17);
 * ``noneck 1``: the model without the neck term (eq. D4) for every domain (with
   ``instanton``: the curls' weight derived, the domains' as before eq. D4);
 * ``geo``: instead of the neck term, each domain gives back DZ nm of extension with free
@@ -227,9 +232,12 @@ def use_curls(mode: float) -> None:
     exec(compile(src, D.__file__, "exec"), D.__dict__)  # noqa: S102
 
 
-def use_instanton(m_ref: float) -> None:
+def use_instanton(m_ref: float, every_domain: bool = False) -> None:
     """Curls with the Gaussian weight of the Coyne loop (scripts/curl_weight.py), see the
-    module docstring.  Patches the model's source in this process."""
+    module docstring.  ``every_domain`` (experiment ``install``): every domain's end loop
+    carries the same computed weight in place of the model's exp(-C/kT)/lambda, the neck
+    factor, the Lp measure 1/lambda and loop_free_energy (the junction) kept.  Patches the
+    model's source in this process."""
     import functools
 
     import curl_weight as CW
@@ -273,6 +281,17 @@ def use_instanton(m_ref: float) -> None:
     curl = "((nn == 1) & (LL == 0))"
     src = src.replace(b, f"""             + {curl} * (kT * _curl_dlnw_dF(p) - kT * (0.5 * MEASURE_LAMBDA_POWER
                               + (NECK_POWER if p.neck else 0.0)) / F)
+""" + b)
+    if every_domain:
+        # per domain with a superhelix: ln(w_inst) + C(tau_ref)/kT - loop_free_energy +
+        # ln lambda, i.e. exp(-C/kT)/lambda -> w_inst exp(-loop_free_energy); extension
+        # partner kT d/dF at fixed torque (d ln lambda / dF = -1/(2F))
+        d = """            lw = np.where(Lp > 0, lw, np.log(fr) + _curl_lnw(p))
+"""
+        src = src.replace(d, d + """        lw = np.where(Lp > 0, lw + n * (_curl_lnw(p) - p.loop_free_energy
+                                        + math.log(lam)), lw)
+""")
+        src = src.replace(b, """             + (LL > 0) * nn * kT * (_curl_dlnw_dF(p) - 0.5 / F)
 """ + b)
     exec(compile(src, D.__file__, "exec"), D.__dict__)  # noqa: S102
 
@@ -483,8 +502,21 @@ def needed_costs(data: Path, neck: bool = True) -> list[str]:
                     **base, "length": length, "segment_length": C.SIMULATION_SEGMENT_NM,
                     "loop_free_energy": lfe}).transition()
 
-        lfe = brentq(lambda x, tb=tb: summ(x)["buckling_turns"] - tb, lfe0 - 7.0, lfe0 + 7.0,
-                     xtol=1e-3)
+        def gap(x: float, tb: float = tb) -> float:
+            return summ(x)["buckling_turns"] - tb
+
+        # bracket by a scan (far from lfe0 the transition leaves the grid: NaN)
+        xs = lfe0 + np.arange(-6.0, 6.5, 1.0)
+        gs = [gap(x) for x in xs]
+        pairs = [(xs[k], xs[k + 1]) for k in range(len(xs) - 1)
+                 if np.isfinite(gs[k]) and np.isfinite(gs[k + 1]) and gs[k] * gs[k + 1] <= 0]
+        if not pairs:
+            out.append(f"  {cond.label}: no loop_free_energy within lfe0 +- 6 kT buckles "
+                       f"at {tb:.2f} turns")
+            continue
+        # the crossing nearest the calibrated value (far below it the transition can
+        # turn continuous, with another crossing)
+        lfe = brentq(gap, *min(pairs, key=lambda q: abs(q[0] + q[1] - 2 * lfe0)), xtol=1e-3)
         s = summ(lfe)
         out.append(f"  {cond.label}: buckles at {tb:.2f} turns with loop_free_energy "
                    f"{lfe:+.2f} kT ({lfe - lfe0:+.2f} from the calibrated {lfe0:g}); jump there "
@@ -497,6 +529,11 @@ def needed_costs(data: Path, neck: bool = True) -> list[str]:
 def main(argv: list[str]) -> int:
     if argv and argv[0] == "needed":
         rest = [a for a in argv[1:] if a != "--no-neck"]
+        if "--instanton" in rest:  # the curls' computed weight (finding 17)
+            k = rest.index("--instanton")
+            use_instanton(float(rest[k + 1]))
+            D._prepared.cache_clear()
+            del rest[k:k + 2]
         print("\n".join(needed_costs(Path(rest[0]) if rest else DOCS_DATA,
                                      neck="--no-neck" not in argv)))
         return 0
@@ -528,7 +565,7 @@ def main(argv: list[str]) -> int:
     # one experiment or several in a row (e.g. ``wall 100 lnlp 2 10``): each takes its
     # numbers up to the next experiment's name
     known = ("wall", "lnlp", "lnlpl", "discrete", "floor", "measure", "dwall", "geo",
-             "dbarrier", "curls", "dgauge", "instanton", "noneck")
+             "dbarrier", "curls", "dgauge", "instanton", "install", "noneck")
     if not argv or argv[0] not in known:
         print(__doc__)
         return 2
@@ -557,6 +594,8 @@ def main(argv: list[str]) -> int:
             use_curls(args[0])
         elif name == "instanton":
             use_instanton(args[0])
+        elif name == "install":
+            use_instanton(args[0], every_domain=True)
         elif name == "noneck":  # every domain without the neck term of eq. (D4)
             D.Domains.__init__.__defaults__ = ("exact", "fluctuating", not args[0])
         elif name == "geo":
