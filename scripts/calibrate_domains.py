@@ -68,7 +68,8 @@ def read_table(path: str | Path) -> dict[str, np.ndarray]:
 
 def calibrate(table: dict[str, np.ndarray], error_scale: float = 1.0,
               use_p_buckled: bool = True,
-              segment_length: float = SIMULATION_SEGMENT_NM) -> dict:
+              segment_length: float = SIMULATION_SEGMENT_NM,
+              options: dict | None = None) -> dict:
     """The least-squares calibration described in the module docstring."""
     F = float(table["force_pN"][0])
     t = table["turns"]
@@ -84,7 +85,7 @@ def calibrate(table: dict[str, np.ndarray], error_scale: float = 1.0,
         pb = table["p_buckled"]
         pe = np.maximum(error_scale * np.nan_to_num(table.get("p_buckled_sem", 0 * pb)),
                         FLOORS["p_buckled"])
-    model = get_model("domains")
+    model = get_model("domains", **(options or {}))
 
     def curve(x: np.ndarray):  # type: ignore[no-untyped-def]
         return model.curve(F, t, dict(params, confinement=float(x[0]),
@@ -106,7 +107,7 @@ def calibrate(table: dict[str, np.ndarray], error_scale: float = 1.0,
     c = curve(sol.x)
     return {
         "force_pN": F, "length_nm": params.get("length", 750.0), "points": int(t.size),
-        "segment_length_nm": segment_length,
+        "segment_length_nm": segment_length, "options": dict(options or {}),
         "error_scale": error_scale, "used_p_buckled": bool(have_p),
         "confinement": float(sol.x[0]), "confinement_err": float(err[0]),
         "loop_free_energy_kT": float(sol.x[1]), "loop_free_energy_kT_err": float(err[1]),
@@ -130,11 +131,15 @@ def main(argv: list[str] | None = None) -> int:
                     help="the model's stretched part as the simulated discrete chain of "
                          f"this segment (nm; default {SIMULATION_SEGMENT_NM:g}, the "
                          "simulation's); 0: the continuum")
+    ap.add_argument("--end-loop", choices=("scaling", "instanton"), default="scaling",
+                    help="the model's end loop (eq. D7; default the model's, scaling)")
+    ap.add_argument("--no-neck", action="store_true", help="the model without eq. (D4)")
     args = ap.parse_args(argv)
     table = read_table(args.csv)
-    r = calibrate(table, args.error_scale, not args.no_p_buckled, args.segment_length)
+    r = calibrate(table, args.error_scale, not args.no_p_buckled, args.segment_length,
+                  {"end_loop": args.end_loop, "neck": not args.no_neck})
     print(f"data: {args.csv} (F = {r['force_pN']:g} pN, L = {r['length_nm']:g} nm, "
-          f"model segment {r['segment_length_nm']:g} nm, "
+          f"model segment {r['segment_length_nm']:g} nm, options {r['options']}, "
           f"{r['points']} points, error scale {r['error_scale']:g}, "
           f"P(buckled) {'used' if r['used_p_buckled'] else 'not used'})")
     print(f"confinement      = {r['confinement']:.4f} +- {r['confinement_err']:.4f}")

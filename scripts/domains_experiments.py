@@ -66,7 +66,8 @@ curves below), and prints the six summary quantities at 1-4 pN
 * ``install``: as ``instanton``, and every domain with a superhelix carries the same
   computed weight for its end loop in place of the model's exp(-C/kT)/lambda (the neck
   factor, the Lp measure 1/lambda and loop_free_energy, now the junction's constant, kept;
-  finding 17);
+  finding 17; the weight at the state's own torque, without the neck, is the model's option
+  ``end_loop="instanton"``, eq. D7, finding 18);
 * ``noneck 1``: the model without the neck term (eq. D4) for every domain (with
   ``instanton``: the curls' weight derived, the domains' as before eq. D4);
 * ``geo``: instead of the neck term, each domain gives back DZ nm of extension with free

@@ -1,6 +1,6 @@
 """The domains model's jump and buckling turns against every independent ladder of a condition.
 
-    PYTHONPATH=src python scripts/jump_all_ladders.py [docs/figures] [--json OUT]
+    PYTHONPATH=src python scripts/jump_all_ladders.py [docs/figures] [--json OUT] [--label L]
 
 For each condition with replica checks in DIR (``replica_F{F}_L{L}.json``,
 ``replica2_F{F}_L{L}.json``, ...: ``scripts/replica_check.py``, the reference ladder and one
@@ -9,7 +9,8 @@ turns and jump; their mean; its error two ways, from the ladders' scatter s / sq
 (ddof 1; with two ladders half their difference, itself uncertain by ~70%) and as the
 chains claim it, sqrt(sum e_i^2) / (R + 1); and the domains model's value from
 ``validation_table.json`` in DIR, its relative difference and its distance in units of the
-larger of the two errors.  The issue's bar: within 5%, or within two errors where the
+larger of the two errors (``--label``: another model column of the table, e.g. "domains
+(instanton loop)", eq. D7).  The issue's bar: within 5%, or within two errors where the
 simulation's error is larger.  The reference data (docs/data) and the validation table keep
 the reference ladders' values: this is the check of how much the verdict depends on which
 ladder is the reference.
@@ -38,10 +39,12 @@ def conditions(folder: Path) -> dict[tuple[float, float], list[dict]]:
     return out
 
 
-def model_values(folder: Path) -> dict[tuple[float, float], dict[str, float]]:
+def model_values(folder: Path, label: str = "domains") -> dict[tuple[float, float], dict[str, float]]:
     table = json.loads((folder / "validation_table.json").read_text())
+    if table and label not in table[0]["quantities"]["jump_nm"]:
+        raise SystemExit(f"no column {label!r} in {folder / 'validation_table.json'}")
     return {(float(c["force_pN"]), float(c["length_nm"])):
-            {q: float(c["quantities"][q]["domains"][0]) for q, _, _ in QUANTS} for c in table}
+            {q: float(c["quantities"][q][label][0]) for q, _, _ in QUANTS} for c in table}
 
 
 def combine(checks: list[dict], q: str) -> dict:
@@ -62,11 +65,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], allow_abbrev=False)
     ap.add_argument("folder", nargs="?", default="docs/figures")
     ap.add_argument("--json", help="write the table here")
+    ap.add_argument("--label", default="domains", help="the model column (default domains)")
     a = ap.parse_args(argv)
     folder = Path(a.folder)
-    models = model_values(folder)
+    models = model_values(folder, a.label)
     rows = []
-    print("| condition | quantity | ladders | mean +- scatter (claimed) | domains | "
+    print(f"| condition | quantity | ladders | mean +- scatter (claimed) | {a.label} | "
           "difference |")
     print("|---|---|---|---|---|---|")
     for (F, L), checks in sorted(conditions(folder).items()):

@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 
 from plectoneme.curves import TRANSITION_QUANTITIES
-from plectoneme.validation import count_misses, markdown_table, validate
+from plectoneme.validation import INSTANTON_LABEL, count_misses, markdown_table, validate
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,8 +38,10 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     text = markdown_table(res)
     nm, nc = count_misses(res), sum(1 for c, _, _ in res if not c.is_calibration)
+    other = (f"; {INSTANTON_LABEL}: {count_misses(res, INSTANTON_LABEL)}"
+             if INSTANTON_LABEL in res[0][1] else "")
     text += (f"\nMisses of domains outside the calibration condition: {nm} "
-             f"(conditions other than the calibration: {nc}).\n")
+             f"(conditions other than the calibration: {nc}{other}).\n")
     if args.sensitivity:
         text += "\nSensitivity of domains to the detector's minimum contour (45 / 54 / 60 nm):\n\n"
         text += "| condition | quantity | 45 nm | 54 nm | 60 nm |\n|---|---|---|---|---|\n"

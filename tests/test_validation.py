@@ -138,7 +138,10 @@ def test_simulation_segment_is_the_simulators_default():
     assert spec is not None and spec.loader is not None
     cal = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(cal)
-    assert cal.calibrate.__defaults__[-1] == V.SIMULATION_SEGMENT_NM
+    import inspect
+
+    seg = inspect.signature(cal.calibrate).parameters["segment_length"].default
+    assert seg == V.SIMULATION_SEGMENT_NM
 
 
 def _collect_module():

@@ -29,8 +29,12 @@ import numpy as np
 from .curves import TRANSITION_QUANTITIES, HatCurve
 
 #: the models of the table: (label, registry name, options)
-MODELS: tuple[tuple[str, str, dict[str, str]], ...] = (
+#: the column of the domains model with the end loop of eq. (D7)
+INSTANTON_LABEL = "domains (instanton loop)"
+MODELS: tuple[tuple[str, str, dict[str, object]], ...] = (
     ("domains", "domains", {}),
+    # the end loop's weight computed on the discrete chain (eq. D7), with its own constants
+    (INSTANTON_LABEL, "domains", {"neck": False, "end_loop": "instanton"}),
     ("marko2007", "marko2007", {}),
     ("purohit2008 free energy", "purohit2008", {"closure": "free-energy"}),
     ("purohit2008 constant torque", "purohit2008", {"closure": "constant-torque"}),
@@ -167,7 +171,7 @@ def model_turns(turns_max: float, step: float = MODEL_STEP_TURNS) -> np.ndarray:
 
 
 def model_curves(force: float, length: float, turns: Sequence[float] | np.ndarray,
-                 models: Iterable[tuple[str, str, Mapping[str, str]]] | None = None,
+                 models: Iterable[tuple[str, str, Mapping[str, object]]] | None = None,
                  params: Mapping[str, float] | None = None,
                  domains_params: Mapping[str, float] | None = None) -> dict[str, HatCurve]:
     """Each model's hat curve at (force, length); ``params`` go to every model (e.g. the
@@ -229,7 +233,7 @@ def _fmt(x: float, q: str) -> str:
 
 def validate(runs: str | Path, params: Mapping[str, float] | None = None,
              domains_params: Mapping[str, float] | None = None,
-             models: Iterable[tuple[str, str, Mapping[str, str]]] | None = None,
+             models: Iterable[tuple[str, str, Mapping[str, object]]] | None = None,
              grid: str = "fine"
              ) -> list[tuple[Condition, dict[str, HatCurve], dict[str, dict]]]:
     """Every condition under ``runs`` with its model curves and comparison.

@@ -20,12 +20,13 @@ MODEL_NAMES: tuple[str, ...] = ("purohit2008", "marko2007", "moroz-nelson", "wlc
 
 def get_model(name: str, **options: Any) -> Model:
     """The model called ``name``; ``options`` go to purohit2008 (closure, ...) and to
-    domains (``stretched``, ``detector``, ``neck``); the other models take none (and ignore
-    them)."""
+    domains (``stretched``, ``detector``, ``neck``, ``end_loop``); the other models take none
+    (and ignore them)."""
     if name not in REGISTRY:
         raise ParameterError(f"model must be one of {', '.join(MODEL_NAMES)}, got {name!r}")
     if name == "domains":
-        options = {k: v for k, v in options.items() if k in ("stretched", "detector", "neck")}
+        options = {k: v for k, v in options.items() if k in ("stretched", "detector", "neck",
+                                                          "end_loop")}
     elif options and name != "purohit2008":
         options = {}
     return REGISTRY[name](**options)

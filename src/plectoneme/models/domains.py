@@ -65,6 +65,7 @@ import numpy as np
 from ..curves import HatCurve, slope_and_plateau
 from ..errors import ParameterError
 from ..interp import CubicHermite
+from ..loop_weight import loop_prefactor
 from ..params import as_turns, check_positive, check_temperature
 from ..twisted_wlc import check_segment_length, max_torque, stretch_range, twist_part
 from ..units import KB_PN_NM_PER_K
@@ -196,6 +197,17 @@ NECK_POWER = 1.5
 #: model options: with the neck (default) or without it (the fourth session's model; its
 #: own calibration was confinement 0.580, loop_free_energy -1.54 kT)
 NECKS = (True, False)
+
+#: the end loop's weight (eq. D7): "scaling", the Coyne loop's Boltzmann factor with the
+#: scaling measure lambda^-1 per position and the Section-4 term -l1 (F + f_s); "instanton",
+#: the discrete chain's Gaussian weight about the Coyne loop at the state's torque
+#: (plectoneme.loop_weight; curls as a discrete state, loop_free_energy on domains only)
+END_LOOPS = ("scaling", "instanton")
+#: the constants of end_loop "instanton" (with neck False, and with neck True), calibrated
+#: once on the simulation at 2 pN, 750 nm like the defaults (docs/models.md, "The end loop
+#: from the chain"); they are that option's defaults
+INSTANTON_CONSTANTS = {False: {"confinement": 0.570, "loop_free_energy": 0.43},
+                       True: {"confinement": 0.553, "loop_free_energy": -2.48}}
 
 
 # ----------------------------------------------------------------------------------------
@@ -720,6 +732,7 @@ class DomainParams:
     detector: str = "fluctuating"  # how a domain is detected (DETECTORS)
     segment_length: float = 0.0  # nm; > 0: the stretched part is the simulator's discrete chain
     neck: bool = True  # eq. (D4): each domain's neck contact, weight F l0^2 / (kT lambda)
+    end_loop: str = "scaling"  # eq. (D7): the end loop's weight (END_LOOPS)
 
     @property
     def kT(self) -> float:
@@ -798,10 +811,26 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
     B = f_p - f_s
     b = w_p - w_s
     bF = -zeta_s
-    C = loop["energy"] - ell * (F + f_s) + p.loop_free_energy * kT
-    # -(1/2pi) dC/dtau: eps0' = -2 pi Wr; d[ell (F + f_s)]/dtau = ell' (F + f_s) - 2 pi ell w_s
-    c = loop["writhe"] + (loop["dlength_dtau"] * (F + f_s)) / TWO_PI - ell * w_s
-    cF = -loop["deficit"] + loop["dlength_dF"] * (F + f_s) + ell * (1.0 - zeta_s)
+    if p.end_loop == "instanton":
+        # eq. (D7): the discrete chain's Gaussian weight about the Coyne loop at the state's
+        # torque, w = exp(Q - eps0/kT) per nm (loop_weight), in place of exp(-C/kT)/lambda:
+        # C = eps0 - kT Q(F, m) - kT ln lambda + kT loop_free_energy; its linking number
+        # gains (kT/2pi) dQ/dtau, its extension kT dQ/dF at fixed tau - kT/(2F); the
+        # three-region term -l1 (F + f_s) is in the loop's determinant
+        c0, c1 = loop_prefactor(round(F, 12), round(Kb, 12), round(p.temperature, 12),
+                                p.segment_length)
+        q2 = 2.0 * math.sqrt(Kb * F)
+        m = tau / q2
+        Qm = np.polyval(np.polyder(c0), m)
+        C = (loop["energy"] - kT * np.polyval(c0, m) - 0.5 * kT * math.log(Kb / F)
+             + p.loop_free_energy * kT)
+        c = loop["writhe"] + kT * Qm / (q2 * TWO_PI)
+        cF = -loop["deficit"] + kT * (np.polyval(c1, m) - 0.5 * m * Qm) / F - 0.5 * kT / F
+    else:
+        C = loop["energy"] - ell * (F + f_s) + p.loop_free_energy * kT
+        # -(1/2pi) dC/dtau: eps0' = -2 pi Wr; d[ell (F + f_s)]/dtau = ell' (F + f_s) - 2 pi ell w_s
+        c = loop["writhe"] + (loop["dlength_dtau"] * (F + f_s)) / TWO_PI - ell * w_s
+        cF = -loop["deficit"] + loop["dlength_dF"] * (F + f_s) + ell * (1.0 - zeta_s)
     return {
         "tau": tau, "A": A, "B": B, "C": C, "a": a, "b": b, "c": c,
         "aF": aF, "bF": bF, "cF": cF, "dzeta_dF": dzeta_dF, "zeta_s": zeta_s,
@@ -910,6 +939,12 @@ def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.nd
                   + n * ln_neck + np.log(wq[ok]))
         if n >= 2:
             lw = np.where(Lp > 0, lw, -np.inf)
+        elif p.end_loop == "instanton":
+            # eq. (D7): the curl (the end loop alone) is a discrete state of weight
+            # Lfree w, w per nm: with exp(-C/kT) = w lambda exp(-loop_free_energy), its
+            # ln W is ln Lfree - ln lambda + loop_free_energy (no junction, no Lp measure,
+            # no neck)
+            lw = np.where(Lp > 0, lw, np.log(fr) - math.log(lam) + p.loop_free_energy)
         ns += [float(n)] * Lp.size
         lps += Lp.tolist()
         lnw += lw.tolist()
@@ -1182,6 +1217,9 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     # per-state extension (-dF_tau/dF at tau*) and its thermal variance kT d ext / dF
     ell_s = lin(T["loop_length"])
     ext_s = (lin(T["aF"], T["bF"], T["cF"])
+             - (((nn == 1) & (LL == 0)) * kT * (0.5 * MEASURE_LAMBDA_POWER - 0.5
+                                               + (NECK_POWER if p.neck else 0.0)) / F
+                if p.end_loop == "instanton" else 0.0)
              + kT * nn * ((0.5 * MEASURE_LAMBDA_POWER + (NECK_POWER if p.neck else 0.0)) / F
                           + (nn + 1) * LOOP_CUT_S1[0] * lam
                           / (F * np.maximum(lfree[:, None], 1e-9))))
@@ -1192,7 +1230,10 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     chi_F = lin(T["da_F"], T["db_F"], T["dc_F"])
     ext_s = ext_s - 0.5 * kT * (chi_F / chi - dlnchi * lk_F / chi)
     ext_s = np.where(inside, ext_s, 0.0)
-    ls = p.length - LL - nn * ell_s
+    # the stretched, fluctuating length: without the end loops (the three-region term), or,
+    # with the chain's end loop of eq. (D7), whose weight is relative to the straight chain
+    # over its own contour, without the superhelices only
+    ls = p.length - LL - (nn * ell_s if p.end_loop != "instanton" else 0.0)
     dzeta = lin(T["dzeta_dF"])
     var_in = kT * np.maximum(ls, 0.0) * dzeta
     ext = (P * ext_s).sum(axis=0)
@@ -1204,7 +1245,8 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
         # loops
         lk_tw = ts * p.length / (TWO_PI * p.twist_modulus)
         lk_p = LL * lin(T["w_p"])
-        lk_loop = nn * (lin(T["w_loop"]) + lin(T["dlength_dtau"]) * (F + lin(T["f_s"])) / TWO_PI)
+        lk_loop = (nn * lin(T["c"]) if p.end_loop == "instanton" else
+                   nn * (lin(T["w_loop"]) + lin(T["dlength_dtau"]) * (F + lin(T["f_s"])) / TWO_PI))
         lk_s = ls * lin(T["w_s"]) + lin(T["w_end"])
         division = {k: np.where(ok, (P * v).sum(axis=0), np.nan) for k, v in
                     (("twist_turns", lk_tw), ("writhe_stretched_turns", lk_s),
@@ -1290,7 +1332,9 @@ class Domains(Model):
     eqs. D5-D6; "superhelix", "lollipop") and
     ``neck`` (True: eq. D4, each domain's weight times F l0^2 / (kT lambda), l0 = 1 nm;
     False: the model before it, whose own calibration was c = 0.580, loop_free_energy =
-    -1.54 kT).
+    -1.54 kT) and ``end_loop`` ("scaling", the default; "instanton": eq. D7, the end loop's
+    weight computed on the discrete chain, segment_length > 0, with its own calibrated
+    constants INSTANTON_CONSTANTS as defaults).
     """
 
     name = "domains"
@@ -1318,7 +1362,7 @@ class Domains(Model):
     )
 
     def __init__(self, stretched: str = "exact", detector: str = "fluctuating",
-                 neck: bool = True):
+                 neck: bool = True, end_loop: str = "scaling"):
         if stretched not in STRETCHED:
             raise ParameterError(f"stretched must be one of {', '.join(STRETCHED)}, "
                                  f"got {stretched!r}")
@@ -1327,8 +1371,18 @@ class Domains(Model):
                                  f"got {detector!r}")
         if neck not in NECKS or not isinstance(neck, bool):
             raise ParameterError(f"neck must be True or False, got {neck!r}")
+        if end_loop not in END_LOOPS:
+            raise ParameterError(f"end_loop must be one of {', '.join(END_LOOPS)}, "
+                                 f"got {end_loop!r}")
         self.options: dict[str, Any] = {"stretched": stretched, "detector": detector,
-                                        "neck": neck}
+                                        "neck": neck, "end_loop": end_loop}
+
+    def defaults(self) -> dict[str, float]:
+        """The specs' defaults; with end_loop 'instanton', its own calibrated constants."""
+        out = super().defaults()
+        if self.options["end_loop"] == "instanton":
+            out.update(INSTANTON_CONSTANTS[self.options["neck"]])
+        return out
 
     def domain_params(self, force: float, params: Mapping[str, object] | None) -> DomainParams:
         p = self.resolve(params)
@@ -1374,7 +1428,8 @@ class Domains(Model):
                             p["twist_modulus"], p["temperature"], p["diameter"],
                             p["confinement"], p["loop_free_energy"],
                             p["detect_min_contour"], self.options["stretched"],
-                            self.options["detector"], b, self.options["neck"])
+                            self.options["detector"], b, self.options["neck"],
+                            self.options["end_loop"])
 
     def solve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None,

@@ -22,6 +22,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..errors import ParameterError
+from ..loop_weight import langevin, matched_kappa  # the chain's joint stiffness (core)
 from ..params import (
     check_finite,
     check_int,
@@ -43,39 +44,12 @@ BENDING_FORMS = ("matched", "cosine")
 ENSEMBLES = ("turns", "torque", "trap")
 
 
-def langevin(k: float) -> float:
-    """<cos theta> = coth k - 1/k of the weight exp(k cos theta) on the sphere."""
-    if k < 1e-4:
-        return k / 3.0
-    return 1.0 / math.tanh(k) - 1.0 / k
-
-
 def persistence_length(kappa: float, segment_length: float) -> float:
     """Bending persistence length -b / ln <cos theta> (nm) of the discrete chain with energy
     kappa kT (1 - cos theta) per joint: <t_i . t_{i+k}> = <cos theta>^k exactly (the joint
     angles of a free chain are independent)."""
     return -segment_length / math.log(langevin(kappa))
 
-
-def matched_kappa(persistence_nm: float, segment_length: float) -> float:
-    """The joint stiffness kappa (in kT) whose discrete persistence length is ``persistence_nm``.
-
-    Solves coth k - 1/k = exp(-b / P) by Newton's method on the monotonic Langevin
-    function (d/dk = 1/k^2 - 1/sinh^2 k > 0); converges to 1e-14 relative.
-    """
-    target = math.exp(-segment_length / persistence_nm)
-    k = 1.0 / max(1.0 - target, 1e-300)  # large-k asymptote coth ~ 1
-    for _ in range(100):
-        f = langevin(k) - target
-        df = 1.0 / k**2 - 1.0 / math.sinh(k) ** 2 if k < 300 else 1.0 / k**2
-        step = f / df
-        k_new = k - step
-        if k_new <= 0:
-            k_new = k / 2
-        if abs(k_new - k) <= 1e-14 * k:
-            return k_new
-        k = k_new
-    raise RuntimeError(f"matched_kappa did not converge for P = {persistence_nm}, b = {segment_length}")
 
 #: relative tolerance for L / b to count as an integer number of segments
 _N_TOL = 1e-9
