@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ParameterError
+from .interp import CubicHermite, clamped_spline_slopes
 from .units import KB_PN_NM_PER_K
 
 
@@ -406,19 +407,41 @@ def _table() -> dict[str, np.ndarray]:
         return {k: z[k] for k in z.files}
 
 
-def _slice_values(i: int, la: float) -> tuple[np.ndarray, np.ndarray] | None:
-    """Q per bond at the m nodes and its ln a derivative on slice i at ln a (cubic spline in
-    ln a over the slice's finite nodes); None outside them."""
-    from scipy.interpolate import CubicSpline
+def _end_slope(x: np.ndarray, y: np.ndarray) -> float:
+    """Second-order one-sided slope at x[0] (uniform nodes)."""
+    return float((-3.0 * y[0] + 4.0 * y[1] - y[2]) / (x[2] - x[0]))
 
+
+@functools.lru_cache(maxsize=16)
+def _splines(key: str, i: int) -> tuple[np.ndarray, list[CubicHermite]] | None:
+    """Clamped cubic splines in ln a (numpy only: plectoneme.interp), one per m node, over
+    the finite nodes of table ``key`` (slice i of q_bond, or the continuum with i = -1)."""
     t = _table()
-    q = t["q_bond"][i]
+    q = t["q_bond"][i] if key == "slice" else t["q_lambda_continuum"]
+    x = t["ln_a"] if key == "slice" else t["ln_a_continuum"]
     ok = np.isfinite(q[:, 0])
-    x = t["ln_a"][ok]
-    if x.size < 4 or not x[0] <= la <= x[-1]:
+    x, q = x[ok], q[ok]
+    if x.size < 4:
         return None
-    sp = CubicSpline(x, q[ok], axis=0)
-    return sp(la), sp(la, 1)
+    sp = []
+    for k in range(q.shape[1]):
+        y = q[:, k]
+        d = clamped_spline_slopes(x, y, _end_slope(x, y), -_end_slope(x[::-1], y[::-1]))
+        sp.append(CubicHermite(x, y, d))
+    return x, sp
+
+
+def _spline_values(key: str, i: int, la: float) -> tuple[np.ndarray, np.ndarray] | None:
+    s = _splines(key, i)
+    if s is None or not s[0][0] <= la <= s[0][-1]:
+        return None
+    return (np.array([f(la) for f in s[1]], float), np.array([f(la, 1) for f in s[1]], float))
+
+
+def _slice_values(i: int, la: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """Q per bond at the m nodes and its ln a derivative on slice i at ln a (clamped cubic
+    spline in ln a over the slice's finite nodes); None outside them."""
+    return _spline_values("slice", i, la)
 
 
 @functools.lru_cache(maxsize=1024)
@@ -457,23 +480,21 @@ def loop_prefactor(force: float, kb: float, T: float, b: float) -> tuple[np.ndar
 def _continuum_prefactor(force: float, kb: float, kT: float, a: float
                          ) -> tuple[np.ndarray, np.ndarray]:
     """The continuum's Q per nm, q_lambda - ln lambda, and dQ/d ln F = dq/d ln a + 1/2, as
-    quadratics in m (cubic spline in ln a over the table's finite nodes)."""
-    from scipy.interpolate import CubicSpline
-
+    quadratics in m (clamped cubic spline in ln a over the table's finite nodes)."""
     t = _table()
     q = t["q_lambda_continuum"]
     ok = np.isfinite(q[:, 0])
     x = t["ln_a_continuum"][ok]
     la = math.log(a)
-    if x.size < 4 or not x[0] <= la <= x[-1]:
+    vals = _spline_values("continuum", -1, la)
+    if vals is None:
         lo, hi = (kT * kT * math.exp(float(v)) / kb for v in (x[0], x[-1]))
         raise ParameterError(
             f"force must be in [{lo:.3g}, {hi:.3g}] pN for end_loop='instanton' in the "
             f"continuum at Kb {kb:g} pN nm^2 (the end loop's table: Kb F / kT^2 in "
             f"[{math.exp(float(x[0])):.3g}, {math.exp(float(x[-1])):.3g}]), got {force:g}")
-    sp = CubicSpline(x, q[ok], axis=0)
-    val = sp(la) - 0.5 * math.log(kb / force)
-    der = sp(la, 1) + 0.5
+    val = vals[0] - 0.5 * math.log(kb / force)
+    der = vals[1] + 0.5
     return np.polyfit(PREFACTOR_M, val, 2), np.polyfit(PREFACTOR_M, der, 2)
 
 
