@@ -435,7 +435,8 @@ def _spline_values(key: str, i: int, la: float) -> tuple[np.ndarray, np.ndarray]
     s = _splines(key, i)
     if s is None or not s[0][0] <= la <= s[0][-1]:
         return None
-    return (np.array([f(la) for f in s[1]], float), np.array([f(la, 1) for f in s[1]], float))
+    x = np.array(la, float)
+    return (np.array([f(x) for f in s[1]], float), np.array([f(x, 1) for f in s[1]], float))
 
 
 def _slice_values(i: int, la: float) -> tuple[np.ndarray, np.ndarray] | None:
