@@ -135,3 +135,10 @@ plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --st
 plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --steps 18000000 --equilibrate 3000000 --chains 4 --seed 2029 --workers 1 --no-progress --out $RUNS/F5_L750_transition_xl_replica > $RUNS/F5_L750_transition_xl_replica.log 2>&1
 # the same session, 06:17 UTC on, both cores: a second replica of it (seed 2030; not merged; 24 min)
 plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --steps 18000000 --equilibrate 3000000 --chains 4 --seed 2030 --workers 2 --no-progress --out $RUNS/F5_L750_transition_xl_replica2 > $RUNS/F5_L750_transition_xl_replica2.log 2>&1
+# F0.4_L750 (third session of 2026-12-24, 07:46 UTC on): a blind test of the domains
+# model's end-loop option (eq. D7) against its default, where they differ most (the jump:
+# 47 against 27 nm, docs/predictions/F0.4_L750.json, committed before these finished); the
+# main sweep and a 4x longer transition ladder, one worker each, side by side
+plectoneme simulate --force 0.4 --length 750 --turns 0 1 2 2.5 2.75 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 6 6.5 7 8 9 10 --steps 1500000 --equilibrate 400000 --chains 4 --seed 2026 --workers 1 --no-progress --out $RUNS/F0.4_L750 > $RUNS/F0.4_L750.log 2>&1 &
+plectoneme simulate --force 0.4 --length 750 --turns 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 1 --no-progress --out $RUNS/F0.4_L750_transition > $RUNS/F0.4_L750_transition.log 2>&1
+wait
