@@ -571,6 +571,10 @@ class _Problem:
         return self.penalised(self.raw(p))
 
 
+#: the options of the domains model (get_model("domains", ...))
+DOMAINS_OPTIONS = ("stretched", "detector", "neck", "end_loop")
+
+
 def fit_hat_curves(data: HatData, model: str = "marko2007",
                    free: str | Sequence[str] = ("bend_modulus", "twist_modulus"),
                    fixed: Mapping[str, float] | None = None,
@@ -600,9 +604,13 @@ def fit_hat_curves(data: HatData, model: str = "marko2007",
         raise ParameterError("data must be a HatData (see load_hat_data), got "
                              f"{type(data).__name__}")
     options = dict(model_options or {})
-    if options and model != "purohit2008":
-        raise ParameterError(f"model options ({', '.join(options)}) only apply to purohit2008, "
-                             f"not {model}")
+    if options and model not in ("purohit2008", "domains"):
+        raise ParameterError(f"model options ({', '.join(options)}) only apply to purohit2008 "
+                             f"and domains, not {model}")
+    unknown = sorted(set(options) - set(DOMAINS_OPTIONS)) if model == "domains" else []
+    if unknown:
+        raise ParameterError(f"model options of domains are {', '.join(DOMAINS_OPTIONS)}; "
+                             f"got {', '.join(unknown)}")
     try:
         m = get_model(model, **options)
     except TypeError as exc:

@@ -1376,13 +1376,12 @@ class Domains(Model):
                                  f"got {end_loop!r}")
         self.options: dict[str, Any] = {"stretched": stretched, "detector": detector,
                                         "neck": neck, "end_loop": end_loop}
-
-    def defaults(self) -> dict[str, float]:
-        """The specs' defaults; with end_loop 'instanton', its own calibrated constants."""
-        out = super().defaults()
-        if self.options["end_loop"] == "instanton":
-            out.update(INSTANTON_CONSTANTS[self.options["neck"]])
-        return out
+        if end_loop == "instanton":
+            # the option's own calibrated constants are its specs' defaults (every caller,
+            # the fit included, reads the defaults from the specs)
+            own = INSTANTON_CONSTANTS[neck]
+            self.specs = tuple(replace(sp, default=own[sp.name]) if sp.name in own else sp
+                               for sp in self.specs)
 
     def domain_params(self, force: float, params: Mapping[str, object] | None) -> DomainParams:
         p = self.resolve(params)
