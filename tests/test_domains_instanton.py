@@ -156,3 +156,22 @@ def test_continuum_weight_is_a_scaling_law():
         slope, icpt = np.polyfit(la, q[:, k], 1)
         assert slope == pytest.approx(0.5, abs=0.002)
         assert np.max(np.abs(q[:, k] - (slope * la + icpt))) < 0.005
+
+
+def test_command_line_end_loop(tmp_path):
+    # plectoneme curve/fit --end-loop instanton: the option with neck off and its constants,
+    # recorded in the JSON's parameters; refused for any other model
+    import json
+    import subprocess
+    import sys
+
+    run = [sys.executable, "-m", "plectoneme", "curve", "--force", "2", "--turns", "0:10:1",
+           "--segment-length", "3", "--json"]
+    out = subprocess.run(run + ["--model", "domains", "--end-loop", "instanton"],
+                         capture_output=True, text=True, check=True)
+    prm = json.loads(out.stdout)["parameters"]
+    assert prm["end_loop"] == "instanton" and prm["neck"] is False
+    assert prm["confinement"] == D.INSTANTON_CONSTANTS[False]["confinement"]
+    bad = subprocess.run(run + ["--model", "marko2007", "--end-loop", "instanton"],
+                         capture_output=True, text=True, check=False)
+    assert bad.returncode != 0 and "--end-loop applies to domains only" in bad.stderr

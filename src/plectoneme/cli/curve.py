@@ -53,6 +53,7 @@ def configure_parser(subparsers: Any) -> argparse.ArgumentParser:
                    help="torsional trap stiffness, pN nm/rad, in [1e-09, 1e+06]; --turns are then "
                         "the apparatus' turns (default: none, fixed turns)")
     h.add_purohit_options(p)
+    h.add_domains_options(p)
     h.add_json(p, "the parameters and curves")
     h.add_table_outputs(p, ", ".join(COLUMNS))
     h.add_plot(p, PLOT_SUFFIXES, "extension and torque vs turns")
@@ -64,7 +65,8 @@ def compute(args: argparse.Namespace) -> tuple[list[Any], dict[str, Any], float]
     """The curves, the parameters block of the JSON, and the length."""
     from ..models import get_model, trap_curve
 
-    opts = h.purohit_options(args, args.model)
+    opts: dict[str, Any] = {**h.purohit_options(args, args.model),
+                            **h.domains_options(args, args.model)}
     model = get_model(args.model, **opts)
     values: dict[str, float] = {k: getattr(args, k) for k in h.ROD_PARAMETERS}
     values.update(h.model_values(args, model))

@@ -120,6 +120,7 @@ def configure_parser(subparsers: Any) -> argparse.ArgumentParser:
                        help=f"{s.description}, {s.unit}, in [{s.lower:g}, {s.upper:g}]: starting "
                             f"value if free, value if fixed {h.default_text(s.default, s.unit)}")
     h.add_purohit_options(p, ("closure",))
+    h.add_domains_options(p)
     p.add_argument("--use-torque", dest="use_torque", action="store_true",
                    help="also fit the torque_pNnm column (needs --torque-err)")
     p.add_argument("--torque-err", dest="torque_err",
@@ -230,7 +231,8 @@ def execute(args: argparse.Namespace) -> int:
             fixed[name] = v
     if getattr(args, "closure", None) is not None and args.model != "purohit2008":
         raise ParameterError(f"--closure applies to purohit2008 only, not {args.model}")
-    options = h.purohit_options(args, args.model, ("closure",))
+    options = {**h.purohit_options(args, args.model, ("closure",)),
+               **h.domains_options(args, args.model)}
     if args.plot is not None:
         h.check_outputs(args, (".png",))  # before any work
     if args.torque_err is not None and not args.use_torque:

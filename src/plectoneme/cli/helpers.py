@@ -451,6 +451,31 @@ def purohit_options(args: argparse.Namespace, model_name: str,
     return given
 
 
+#: the domains model's end loops (eq. D7; docs/models.md): scaling (the default) or the
+#: discrete chain's computed weight, which goes with neck off and its own constants
+END_LOOP_CHOICES: tuple[str, ...] = ("scaling", "instanton")
+
+
+def add_domains_options(p: argparse.ArgumentParser) -> None:
+    """``--end-loop`` (default None: refused for other models when given)."""
+    p.add_argument("--end-loop", dest="end_loop", choices=list(END_LOOP_CHOICES), default=None,
+                   help="domains only: the end loop's weight, 'scaling' (the default) or "
+                        "'instanton' (eq. D7: the chain's own Gaussian weight about the Coyne "
+                        "loop, without the neck term, with its own calibrated constants; "
+                        "docs/models.md) (default: scaling)")
+
+
+def domains_options(args: argparse.Namespace, model_name: str) -> dict[str, Any]:
+    """The domains options given (end_loop, and neck off with 'instanton'); refused (one
+    line) for any other model."""
+    v = getattr(args, "end_loop", None)
+    if v is None:
+        return {}
+    if model_name != "domains":
+        refuse_unless("--end-loop", "domains", model_name)
+    return {"end_loop": v, "neck": v != "instanton"}
+
+
 def add_json(p: argparse.ArgumentParser, what: str = "the result") -> None:
     """``--json``: one JSON object on stdout."""
     p.add_argument("--json", action="store_true",
