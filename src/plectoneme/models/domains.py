@@ -917,6 +917,11 @@ def lp_grid(L: float, h_max: float = math.inf
     return grid, wq, lo, hi
 
 
+def _ln_curl(lfree: np.ndarray, lam: float, p: DomainParams) -> np.ndarray:
+    """ln W of the curl of eq. (D7): ln Lfree - ln lambda + loop_free_energy."""
+    return np.log(lfree) - math.log(lam) + p.loop_free_energy
+
+
 def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.ndarray, ...]:
     """State grid: n (domains), Lp (nm), ln W_n(Lp) + ln(quadrature weight), Lfree (nm),
     and each node's cell (lo, hi) of the Lp integral (coarse steps at most h_max nm)."""
@@ -943,8 +948,10 @@ def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.nd
             # eq. (D7): the curl (the end loop alone) is a discrete state of weight
             # Lfree w, w per nm: with exp(-C/kT) = w lambda exp(-loop_free_energy), its
             # ln W is ln Lfree - ln lambda + loop_free_energy (no junction, no Lp measure,
-            # no neck)
-            lw = np.where(Lp > 0, lw, np.log(fr) - math.log(lam) + p.loop_free_energy)
+            # no neck). It shares the node Lp = 0 with the first half cell of the domains'
+            # Lp integral (same tables, other weight): the node carries both weights
+            # (_curl_share gives the curl's part, for the measure's extension)
+            lw = np.where(Lp > 0, lw, np.logaddexp(lw, _ln_curl(fr, lam, p)))
         ns += [float(n)] * Lp.size
         lps += Lp.tolist()
         lnw += lw.tolist()
@@ -1181,6 +1188,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     rows_used = lw.shape[0]
     n, Lp = n_all[:rows_used], Lp_all[:rows_used]
     lfree, cell_lo, cell_hi = lfree[:rows_used], cell_lo[:rows_used], cell_hi[:rows_used]
+    lnW_keep = lnW[:rows_used]
 
     def lin(xa: np.ndarray, xb: np.ndarray | None = None, xc: np.ndarray | None = None,
             nodes: bool = False, pair: bool = False):  # type: ignore[no-untyped-def]
@@ -1208,6 +1216,7 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     dlnd1, chi, dlnchi = dlnd1[keep], chi[keep], dlnchi[keep]
     fading = fading[keep]
     n, Lp, lfree, cell_lo, cell_hi = n[keep], Lp[keep], lfree[keep], cell_lo[keep], cell_hi[keep]
+    lnW_k = lnW_keep[keep]
     nn, LL = n[:, None], Lp[:, None]
     # state torque (1/2pi) dG/dLk: tau* + (kT/4 pi) d ln(dLk/dtau)/dLk, i.e.
     # tau* + (kT/4 pi) Lk''/Lk'^2 with the derivatives of the tables' interpolants
@@ -1216,10 +1225,18 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
     torque_state = np.where(inside, ts + kT / (2.0 * TWO_PI) * dlnd1, 0.0)
     # per-state extension (-dF_tau/dF at tau*) and its thermal variance kT d ext / dF
     ell_s = lin(T["loop_length"])
+    curl_ext: np.ndarray | float = 0.0
+    if p.end_loop == "instanton":
+        # the node Lp = 0 of n = 1 holds the curl and the domains' first half cell: the
+        # curl's share of it has the measure's extension kT/(2F) (one 1/lambda), the rest
+        # the domains' (eq. D7)
+        at0 = (n == 1) & (Lp == 0)
+        share = np.zeros(n.size)
+        share[at0] = np.exp(_ln_curl(lfree[at0], lam, p) - lnW_k[at0])
+        curl_ext = (share[:, None] * kT * (0.5 * MEASURE_LAMBDA_POWER - 0.5
+                                           + (NECK_POWER if p.neck else 0.0)) / F)
     ext_s = (lin(T["aF"], T["bF"], T["cF"])
-             - (((nn == 1) & (LL == 0)) * kT * (0.5 * MEASURE_LAMBDA_POWER - 0.5
-                                               + (NECK_POWER if p.neck else 0.0)) / F
-                if p.end_loop == "instanton" else 0.0)
+             - curl_ext
              + kT * nn * ((0.5 * MEASURE_LAMBDA_POWER + (NECK_POWER if p.neck else 0.0)) / F
                           + (nn + 1) * LOOP_CUT_S1[0] * lam
                           / (F * np.maximum(lfree[:, None], 1e-9))))
