@@ -142,3 +142,6 @@ plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --st
 plectoneme simulate --force 0.4 --length 750 --turns 0 1 2 2.5 2.75 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 6 6.5 7 8 9 10 --steps 1500000 --equilibrate 400000 --chains 4 --seed 2026 --workers 1 --no-progress --out $RUNS/F0.4_L750 > $RUNS/F0.4_L750.log 2>&1 &
 plectoneme simulate --force 0.4 --length 750 --turns 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 1 --no-progress --out $RUNS/F0.4_L750_transition > $RUNS/F0.4_L750_transition.log 2>&1
 wait
+# the same session, 08:13 UTC on, the core the main sweep freed: a replica of the 0.4 pN
+# transition ladder (seed 2028; not merged; 38 min)
+plectoneme simulate --force 0.4 --length 750 --turns 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2028 --workers 1 --no-progress --out $RUNS/F0.4_L750_transition_replica > $RUNS/F0.4_L750_transition_replica.log 2>&1
