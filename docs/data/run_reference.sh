@@ -145,3 +145,6 @@ wait
 # the same session, 08:13 UTC on, the core the main sweep freed: a replica of the 0.4 pN
 # transition ladder (seed 2028; not merged; 38 min)
 plectoneme simulate --force 0.4 --length 750 --turns 3 3.25 3.5 3.75 4 4.25 4.5 5 5.5 --steps 6000000 --equilibrate 1000000 --chains 4 --seed 2028 --workers 1 --no-progress --out $RUNS/F0.4_L750_transition_replica > $RUNS/F0.4_L750_transition_replica.log 2>&1
+# the same session, 08:55 UTC on, both cores: a 4x longer ladder over the 0.4 pN
+# post-buckling window (the main sweep's points there are flagged), merged as "plateau"
+plectoneme simulate --force 0.4 --length 750 --turns 4.5 5 5.5 6 6.5 7 7.5 8 8.5 9 9.5 10 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.4_L750_plateau > $RUNS/F0.4_L750_plateau.log 2>&1
