@@ -3,26 +3,10 @@ discrete chain at fixed force and torque, and its fluctuation determinant.
 
     PYTHONPATH=src python scripts/curl_weight.py [--force F ...] [--m M ...] [--json OUT]
 
-The chain is the simulator's (bonds of b = 3 nm, joint stiffness kappa matched to the
-persistence length Kb/kT, docs/simulation.md 2a; tangents clamped along z at both ends of
-a window of W lambda), its energy at fixed torque tau with the twist integrated out
-
-    E = kT kappa sum_i (1 - t_i . t_{i+1}) - F b sum_i t_z,i - tau sum_i Omega(z, t_i, t_{i+1})
-
-(Omega the Fuller solid angle of each bond pair, 2 pi Wr = sum Omega; exact for the loop,
-whose tangents never reach -z).  The continuum Coyne loop (Purohit eqs. 8, 25: t_z = 1 -
-2 (1 - m^2) sech^2(sqrt(1 - m^2) s / lambda), phi' = tau / (Kb (1 + t_z))) is refined to
-the discrete stationary point by Newton's method, and the Hessian in each tangent's plane
-gives, in the instanton form,
-
-    Z_curl / Z_straight = exp(-dE/kT) sqrt(det H0 / |det' H|) (2 pi kT)^(-1)
-                          x (2 pi |d t / d alpha|) x (N_pos |d t / d j|)
-
-per position of the loop (N_pos = 1 here: a weight per bond), the two zero modes (rotation
-about z, translation along the chain) by their collective coordinates, the one negative
-mode (the loop's growth into a plectoneme, a saddle at fixed torque) by its modulus.
-The computation is `plectoneme.loop_weight` (the domains model's end_loop 'instanton',
-eq. D7, uses it); this is its command line (finding 16, docs/domains-history.md).
+The chain, its energy at fixed torque and the instanton form of the weight are described in
+`plectoneme.loop_weight`, which does the computation (the domains model's end_loop
+'instanton', eq. D7, uses it); this is its command line (finding 16,
+docs/domains-history.md).
 """
 
 from __future__ import annotations

@@ -294,13 +294,9 @@ def ln_prefactor(force: float, m: float, kb: float, T: float, b: float) -> float
             return q - 0.5 * math.log(kb / force)
         raise ParameterError(f"end_loop 'instanton': the continuum has no stationary end loop "
                              f"at force {force:g} pN, m = {m:g}")
-    for tol in (1e-3, ZERO_TOL_PINNED):
-        for window in WINDOWS:
-            try:
-                r = curl(force, m, kb=kb, T=T, b=b, window=window, zero_tol=tol)
-            except RuntimeError:
-                continue
-            return r["ln_weight_per_bond"] - math.log(b) + r["eps0_continuum_kT"]
+    q = _q_bond_any(force, m, kb, T, b)
+    if math.isfinite(q):
+        return q - math.log(b)
     raise ParameterError(
         f"end_loop 'instanton': the discrete chain (segment {b:g} nm) has no stationary end "
         f"loop at force {force:g} pN, m = {m:g} (b / lambda = {b * math.sqrt(force / kb):.2f}; "
@@ -347,13 +343,19 @@ def _q_bond(a: float, m: float, x: float) -> float:
     T = 1.0 / KB_PN_NM_PER_K
     b = x * A
     F = a / A
+    return _q_bond_any(F, m, A, T, b)
+
+
+def _q_bond_any(force: float, m: float, kb: float, T: float, b: float) -> float:
+    """Q per bond, ln w_bond + eps0/kT, from the first window (WINDOWS) and zero-mode
+    tolerance (1e-3, then ZERO_TOL_PINNED) that gives the stationary loop; NaN if none."""
     for tol in (1e-3, ZERO_TOL_PINNED):
         for window in WINDOWS:
             try:
-                r = curl(F, m, kb=A, T=T, b=b, window=window, zero_tol=tol)
+                r = curl(force, m, kb=kb, T=T, b=b, window=window, zero_tol=tol)
             except RuntimeError:
                 continue
-            return r["ln_weight_per_bond"] + r["eps0_continuum_kT"]
+            return float(r["ln_weight_per_bond"] + r["eps0_continuum_kT"])
     return math.nan
 
 
