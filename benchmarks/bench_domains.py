@@ -66,17 +66,18 @@ def main(runs: str | None = None) -> dict:
         lambda k: m.curve(2.0, turns, {"segment_length": 3.0}), 20)
     res["hat_curve_121_warm_new_segment3_ms"], _ = _timed(
         lambda k: m.curve(2.0, turns, {"length": 751.0 + k, "segment_length": 3.0}), 10)
-    # the option of eq. D7 (the end loop's weight from the chain's table; segment 3 nm)
-    mi = get_model("domains", neck=False, end_loop="instanton")
+    # the scaling end loop with the neck (the default before the fourth session of
+    # 2026-12-24; segment 3 nm)
+    mi = get_model("domains", end_loop="scaling")
     mi.curve(2.0, turns, {"segment_length": 3.0})
-    res["instanton_hat_curve_121_warm_same_ms"], _ = _timed(
+    res["scaling_hat_curve_121_warm_same_ms"], _ = _timed(
         lambda k: mi.curve(2.0, turns, {"segment_length": 3.0}), 20)
-    res["instanton_hat_curve_121_warm_new_ms"], _ = _timed(
+    res["scaling_hat_curve_121_warm_new_ms"], _ = _timed(
         lambda k: mi.curve(2.0, turns, {"length": 751.0 + k, "bend_modulus": 205.5 + 0.5 * k,
                                         "segment_length": 3.0}), 10)
     code_i = ("import time; t=time.perf_counter(); import numpy as np; "
               "from plectoneme.models import get_model; "
-              "get_model('domains', neck=False, end_loop='instanton').curve(2.0, "
+              "get_model('domains', end_loop='scaling').curve(2.0, "
               "np.linspace(-20, 20, 121), {'segment_length': 3.0}); "
               "print(time.perf_counter()-t)")
     walls_i = []
@@ -85,7 +86,7 @@ def main(runs: str | None = None) -> dict:
         subprocess.run([sys.executable, "-c", code_i], capture_output=True, text=True,
                        check=True, env=dict(os.environ))
         walls_i.append(time.perf_counter() - t)
-    res["instanton_fresh_process_wall_s"] = float(np.median(walls_i))
+    res["scaling_fresh_process_wall_s"] = float(np.median(walls_i))
     code = ("import time; t=time.perf_counter(); c=time.process_time(); import numpy as np; "
             "t1=time.perf_counter(); from plectoneme.models import get_model; "
             "t2=time.perf_counter(); "

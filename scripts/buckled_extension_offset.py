@@ -66,7 +66,7 @@ def simulated(ladder: Path, turns: float, files: list[str] | None = None) -> np.
 
 
 def modelled(force: float, length: float, turns: float, neck: bool) -> tuple[np.ndarray, np.ndarray]:
-    m = get_model("domains", neck=neck)
+    m = get_model("domains", neck=neck, end_loop="scaling")
     prm = dict({} if neck else NO_NECK, length=length, segment_length=SIMULATION_SEGMENT_NM)
     p = m.domain_params(force, prm)
     with warnings.catch_warnings():

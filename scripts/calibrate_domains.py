@@ -1,6 +1,10 @@
 """Calibrate the two effective constants of the ``domains`` model, once, on one simulated hat curve.
 
-    PYTHONPATH=src python scripts/calibrate_domains.py /work/runs/F2_L750/results.csv [--json OUT]
+    PYTHONPATH=src python scripts/calibrate_domains.py docs/data/F2_L750_points.csv [--json OUT]
+        [--end-loop instanton|scaling] [--neck | --no-neck]
+
+``--end-loop``: the model's end loop (default instanton, the model's default; with it the
+neck term is off unless ``--neck``, with scaling it is on unless ``--no-neck``).
 
 Data: a simulation sweep's ``results.csv`` (or its directory) at F = 2 pN, L = 750 nm
 (columns force_pN, turns, extension_nm, extension_sem_nm, torque_pNnm, torque_sem_pNnm,
@@ -131,13 +135,18 @@ def main(argv: list[str] | None = None) -> int:
                     help="the model's stretched part as the simulated discrete chain of "
                          f"this segment (nm; default {SIMULATION_SEGMENT_NM:g}, the "
                          "simulation's); 0: the continuum")
-    ap.add_argument("--end-loop", choices=("scaling", "instanton"), default="scaling",
-                    help="the model's end loop (eq. D7; default the model's, scaling)")
-    ap.add_argument("--no-neck", action="store_true", help="the model without eq. (D4)")
+    ap.add_argument("--end-loop", choices=("instanton", "scaling"), default="instanton",
+                    help="the model's end loop (eq. D7; default the model's, instanton)")
+    neck = ap.add_mutually_exclusive_group()
+    neck.add_argument("--no-neck", dest="neck", action="store_false", default=None,
+                      help="the model without eq. (D4) (the default with instanton)")
+    neck.add_argument("--neck", dest="neck", action="store_true",
+                      help="the model with eq. (D4) (the default with scaling)")
     args = ap.parse_args(argv)
     table = read_table(args.csv)
     r = calibrate(table, args.error_scale, not args.no_p_buckled, args.segment_length,
-                  {"end_loop": args.end_loop, "neck": not args.no_neck})
+                  {"end_loop": args.end_loop, "neck": (args.end_loop == "scaling" if args.neck is None
+                                                     else args.neck)})
     print(f"data: {args.csv} (F = {r['force_pN']:g} pN, L = {r['length_nm']:g} nm, "
           f"model segment {r['segment_length_nm']:g} nm, options {r['options']}, "
           f"{r['points']} points, error scale {r['error_scale']:g}, "

@@ -3,7 +3,9 @@
     PYTHONPATH=src python scripts/calibration_uncertainty.py [docs/data] \
         [--calibration docs/figures/domains_calibration_F2_L750.json] [--json OUT]
 
-The model's two effective constants (confinement c, loop_free_energy) come from one fit to
+The model's two effective constants (confinement c, loop_free_energy) of the end loop the
+calibration file names (its "options"; the default's file is the instanton's, the scaling
+end loop's is ``domains_calibration_F2_L750_scaling.json``) come from one fit to
 the F = 2 pN, L = 750 nm simulation (scripts/calibrate_domains.py), with standard errors and
 a correlation.  Here each of the six summaries of every condition of the validation table
 (``plectoneme.validation.validate``, the same code and 0.05-turn grid) is differentiated by
@@ -27,13 +29,12 @@ import numpy as np
 from plectoneme.curves import TRANSITION_QUANTITIES
 from plectoneme.validation import validate
 
-DOMAINS = [("domains", "domains", {})]
 
-
-def summaries(runs: str, params: dict[str, float]) -> list[tuple[str, dict[str, float],
-                                                                 dict[str, tuple]]]:
+def summaries(runs: str, params: dict[str, float], options: dict[str, object]
+              ) -> list[tuple[str, dict[str, float], dict[str, tuple]]]:
     out = []
-    for c, _, cmp_ in validate(runs, domains_params=params, models=DOMAINS):
+    for c, _, cmp_ in validate(runs, domains_params=params,
+                               models=[("domains", "domains", options)]):
         out.append((c.label + (" (calibration)" if c.is_calibration else ""),
                     {q: float(cmp_[q]["domains"][0]) for q in TRANSITION_QUANTITIES},
                     {q: tuple(cmp_[q]["simulation"]) for q in TRANSITION_QUANTITIES}))
@@ -47,19 +48,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", help="write the numbers here")
     a = ap.parse_args(argv)
     cal = json.loads(Path(a.calibration).read_text())
+    # the model the constants belong to (a file without options is the scaling end loop's
+    # with the neck, the default until the fourth session of 2026-12-24)
+    options = dict(cal.get("options") or {"end_loop": "scaling", "neck": True})
     names = ("confinement", "loop_free_energy")
     centre = np.array([cal["confinement"], cal["loop_free_energy_kT"]])
     err = np.array([cal["confinement_err"], cal["loop_free_energy_kT_err"]])
     rho = float(cal["correlation"])
     cov = np.array([[err[0] ** 2, rho * err[0] * err[1]], [rho * err[0] * err[1], err[1] ** 2]])
     inflate = math.sqrt(max(float(cal["chi2_dof"]), 1.0))
-    base = summaries(a.runs, dict(zip(names, centre)))
+    base = summaries(a.runs, dict(zip(names, centre)), options)
     grads = []
     for k in range(2):
         step = np.zeros(2)
         step[k] = err[k]
-        hi = summaries(a.runs, dict(zip(names, centre + step)))
-        lo = summaries(a.runs, dict(zip(names, centre - step)))
+        hi = summaries(a.runs, dict(zip(names, centre + step)), options)
+        lo = summaries(a.runs, dict(zip(names, centre - step)), options)
         grads.append([{q: (h[1][q] - lo_[1][q]) / (2 * err[k]) for q in TRANSITION_QUANTITIES}
                       for h, lo_ in zip(hi, lo)])
     rows = []

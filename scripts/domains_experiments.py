@@ -444,7 +444,7 @@ def fit_power(table: dict) -> dict:
     qe = np.maximum(table["torque_sem_pNnm"], C.FLOORS["torque"])
     pb = table["p_buckled"]
     pe = np.maximum(np.nan_to_num(table["p_buckled_sem"]), C.FLOORS["p_buckled"])
-    model = get_model("domains", neck=False)  # the power measures what the neck term answers
+    model = get_model("domains", neck=False, end_loop="scaling")  # the power measures what the neck term answers
     prm = {"length": float(table["length_nm"][0]), "segment_length": C.SIMULATION_SEGMENT_NM}
 
     def resid(c: float, lfe: float, power: float) -> np.ndarray:
@@ -487,9 +487,9 @@ def needed_costs(data: Path, neck: bool = True) -> list[str]:
 
     from plectoneme.validation import find_conditions
 
-    model = get_model("domains", neck=neck)
+    model = get_model("domains", neck=neck, end_loop="scaling")
     base = {} if neck else {"confinement": NO_NECK["confinement"]}
-    lfe0 = D.DEFAULT_LOOP_FREE_ENERGY_KT if neck else NO_NECK["loop_free_energy"]
+    lfe0 = D.SCALING_LOOP_FREE_ENERGY_KT if neck else NO_NECK["loop_free_energy"]
     out = []
     for cond in find_conditions(data):
         tb = float(cond.summary["buckling_turns"])

@@ -1,6 +1,6 @@
 """Where the domains model's hat curves stop being physical: a grid over its whole range.
 
-    PYTHONPATH=src python scripts/domains_fuzz.py [--json OUT] [--end-loop instanton]
+    PYTHONPATH=src python scripts/domains_fuzz.py [--json OUT] [--end-loop scaling]
 
 For every combination of F in (0.22, 0.3, 1, 5, 10) pN, L in (300, 750, 5000) nm, Kb in
 (120, 205, 300) pN nm^2, Kt in (300, 431, 600) pN nm^2, T in (280, 300, 330) K, d in
@@ -10,7 +10,9 @@ without a warning (silent), the extension rising by more than 1 nm between neigh
 (turns >= 0: it should not rise), a negative torque.  Prints the counts per kind and per
 segment length, the worst rises, and writes every case to OUT.  A diagnostic of the model's
 range (docs/models.md, "Range"), not a test: the failures it lists are known.
-``--end-loop instanton``: the model's option of eq. D7 (with neck=False, its constants).
+``--end-loop``: the model's end loop, ``instanton`` (the default, eq. D7, neck off) or
+``scaling`` (with the neck, the default before the fourth session of 2026-12-24), each
+with its own constants.
 """
 
 from __future__ import annotations
@@ -33,9 +35,9 @@ from plectoneme.models import get_model
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], allow_abbrev=False)
     ap.add_argument("--json", help="write every case here")
-    ap.add_argument("--end-loop", choices=("scaling", "instanton"), default="scaling")
+    ap.add_argument("--end-loop", choices=("instanton", "scaling"), default="instanton")
     a = ap.parse_args(argv)
-    m = get_model("domains", end_loop=a.end_loop, neck=a.end_loop != "instanton")
+    m = get_model("domains", end_loop=a.end_loop)  # the neck as each was calibrated
     cases, n_run = [], 0
     for F, L, kb, kt, T, d, seg in itertools.product(
             (0.22, 0.3, 1.0, 5.0, 10.0), (300.0, 750.0, 5000.0), (120.0, 205.0, 300.0),

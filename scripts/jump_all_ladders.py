@@ -10,7 +10,7 @@ turns and jump; their mean; its error two ways, from the ladders' scatter s / sq
 chains claim it, sqrt(sum e_i^2) / (R + 1); and the domains model's value from
 ``validation_table.json`` in DIR, its relative difference and its distance in units of the
 larger of the two errors (``--label``: another model column of the table, e.g. "domains
-(instanton loop)", eq. D7).  The issue's bar: within 5%, or within two errors where the
+(scaling loop)", the default before the fourth session of 2026-12-24).  The issue's bar: within 5%, or within two errors where the
 simulation's error is larger.  The reference data (docs/data) and the validation table keep
 the reference ladders' values: this is the check of how much the verdict depends on which
 ladder is the reference.

@@ -16,7 +16,8 @@ snapshot by the detector (docs/simulation.md 2c):
 
 For each class: fraction, mean extension, mean writhe (the sampler's, in the snapshot's
 comment line).  Beside it the ``domains`` model's straight state (n = 0), its curls and
-undetected domains, and its buckled state at the same point.  Used in docs/models.md
+undetected domains, and its buckled state at the same point (the default, and with the
+scaling end loop, the default before the fourth session of 2026-12-24).  Used in docs/models.md
 ("domains", the jump).
 """
 
@@ -93,8 +94,9 @@ def classify(directory: str, segment_length: float) -> dict:
     return out
 
 
-def model_anatomy(force: float, turns: float, length: float) -> dict:
-    m = get_model("domains")
+def model_anatomy(force: float, turns: float, length: float, end_loop: str = "instanton"
+                  ) -> dict:
+    m = get_model("domains", end_loop=end_loop)
     # the model of the simulated chain (fourth session; the table in docs/models.md was made
     # with the continuum's stretched part and the calibration of its time)
     r = m.solve(force, np.array([turns]), {"length": length,
@@ -130,7 +132,9 @@ def main(argv: list[str] | None = None) -> int:
                  snapshot_dir=d, progress=False)
     res = {"force_pN": a.force, "turns": a.turns, "length_nm": a.length, "seed": a.seed,
            "steps": a.steps, "simulation": classify(d, 3.0),
-           "domains_model": model_anatomy(a.force, a.turns, a.length)}
+           "domains_model": model_anatomy(a.force, a.turns, a.length),
+           # the end loop of the default before the fourth session of 2026-12-24
+           "domains_model_scaling_loop": model_anatomy(a.force, a.turns, a.length, "scaling")}
     s = res["simulation"]
     print(f"F = {a.force:g} pN, {a.turns:g} turns, L = {a.length:g} nm: {s['samples']} snapshots "
           f"of one chain ({d})")
@@ -144,9 +148,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  contact-free, min t_z in ({b['min_tz'][0]:+.1f}, {b['min_tz'][1]:+.1f}]: "
               f"{b['fraction_of_unbuckled']:.3f} of the unbuckled, extension {ext:>6s} nm, "
               f"writhe {wr}")
-    for k, v in res["domains_model"].items():
-        ext = "-" if v["extension_nm"] is None else f"{v['extension_nm']:.1f}"
-        print(f"  domains    {k:36s} {v['fraction']:.3f}  extension {ext:>6s} nm")
+    for label, key in (("domains", "domains_model"), ("scaling", "domains_model_scaling_loop")):
+        for k, v in res[key].items():
+            ext = "-" if v["extension_nm"] is None else f"{v['extension_nm']:.1f}"
+            print(f"  {label:10s} {k:36s} {v['fraction']:.3f}  extension {ext:>6s} nm")
     if a.json:
         Path(a.json).write_text(json.dumps(res, indent=1))
     return 0

@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 
 from plectoneme.curves import TRANSITION_QUANTITIES
-from plectoneme.validation import INSTANTON_LABEL, count_misses, markdown_table, validate
+from plectoneme.validation import SCALING_LABEL, count_misses, markdown_table, validate
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,8 +38,8 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     text = markdown_table(res)
     nm, nc = count_misses(res), sum(1 for c, _, _ in res if not c.is_calibration)
-    other = (f"; {INSTANTON_LABEL}: {count_misses(res, INSTANTON_LABEL)}"
-             if INSTANTON_LABEL in res[0][1] else "")
+    other = (f"; {SCALING_LABEL}: {count_misses(res, SCALING_LABEL)}"
+             if SCALING_LABEL in res[0][1] else "")
     text += (f"\nMisses of domains outside the calibration condition: {nm} "
              f"(conditions other than the calibration: {nc}{other}).\n")
     if args.sensitivity:

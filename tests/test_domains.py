@@ -346,24 +346,29 @@ def test_models_import_without_scipy():
     assert out.stdout.strip() == "[]"
 
 
-def test_a_curl_is_not_buckled_at_low_force():
+@pytest.mark.parametrize("end_loop, shift", [("instanton", (0.3, 1.0)),
+                                             ("scaling", (0.02, 0.5))])
+def test_a_curl_is_not_buckled_at_low_force(end_loop, shift):
     # at 0.5 pN the end loop alone is 73 nm of contour, beyond the 54-nm contour rule: the
     # first version counted every curl as buckled; a curl makes no contact of its own
     # (tests/simulation/test_detector_domains_model.py), so a detected domain needs
     # DETECT_MIN_SUPERHELIX_NM of superhelix. Only the observable changes.
     t = np.arange(0.0, 6.0, 0.25)
-    new = get_model("domains").solve(0.5, t, states=False)
-    old = get_model("domains", detector="lollipop").solve(0.5, t, states=False)
+    new = get_model("domains", end_loop=end_loop).solve(0.5, t, states=False)
+    old = get_model("domains", end_loop=end_loop, detector="lollipop").solve(0.5, t,
+                                                                           states=False)
     for k in ("extension_nm", "torque_pNnm", "free_energy"):
         np.testing.assert_allclose(new[k], old[k], rtol=1e-12)
     rising = (old["p_buckled"] > 1e-2) & (old["p_buckled"] < 0.99)
     assert rising.sum() >= 4
     assert np.all(new["p_buckled"][rising] < old["p_buckled"][rising] - 5e-4)
     assert np.all(new["p_buckled"] <= old["p_buckled"] + 1e-12)
-    # buckling (P = 1/2) moves later (0.07 turns with the neck term of eq. D4, which makes
-    # every domain, curls included, rarer at low force; 0.2 turns without it)
+    # buckling (P = 1/2) moves later: with the scaling end loop 0.07 turns with the neck
+    # term of eq. D4, which makes every domain, curls included, rarer at low force (0.2
+    # turns without it); with the end loop from the chain (eq. D7, the default) a curl is
+    # a discrete state of weight Lfree w, far more probable at 0.5 pN: 0.65 turns
     tb = [float(np.interp(0.5, r["p_buckled"], t)) for r in (new, old)]
-    assert 0.02 < tb[0] - tb[1] < 0.5
+    assert shift[0] < tb[0] - tb[1] < shift[1]
     with pytest.raises(ParameterError, match="detector must be one of"):
         get_model("domains", detector="contacts")
 
@@ -413,9 +418,11 @@ def test_neck_term_weight_and_extension(F, t, kb, T):
     state changes."""
     prm = {"length": 750.0, "segment_length": 3.0, "bend_modulus": kb, "temperature": T}
     kT = KB_PN_NM_PER_K * T
-    with_neck = D.solve(get_model("domains").domain_params(F, prm), np.array([t]), states=True)
-    without = D.solve(get_model("domains", neck=False).domain_params(F, prm), np.array([t]),
-                      states=True)
+    # the scaling end loop, with which the neck was calibrated (both with its constants)
+    with_neck = D.solve(get_model("domains", end_loop="scaling").domain_params(F, prm),
+                        np.array([t]), states=True)
+    without = D.solve(get_model("domains", end_loop="scaling", neck=False).domain_params(F, prm),
+                      np.array([t]), states=True)
     key = {(n, lp): i for i, (n, lp) in enumerate(zip(without["_n"], without["_Lp"]))}
     both = [(i, key[(n, lp)]) for i, (n, lp) in enumerate(zip(with_neck["_n"], with_neck["_Lp"]))
             if (n, lp) in key]
@@ -442,7 +449,7 @@ def test_neck_option():
     # table's spline in m of the second session of 2026-12-18 moved them by < 0.01 turns
     # and 0.3 nm), and as the stretched part on the whole sphere with the nearer pole's
     # writhe (2026-12-24, finding 14) moved them, by +0.017 turns and -0.95 nm: 7.21, 52.35
-    s = get_model("domains", neck=False).curve(
+    s = get_model("domains", end_loop="scaling", neck=False).curve(
         2.0, np.arange(0.0, 22.0, 0.05),
         {"segment_length": 3.0, "confinement": 0.580, "loop_free_energy": -1.54}).transition()
     assert s["buckling_turns"] == pytest.approx(7.21, abs=0.01)

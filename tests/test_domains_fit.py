@@ -55,14 +55,15 @@ def test_fit_recovers_the_simulation_moduli():
     assert fit.values["twist_modulus"] == pytest.approx(431.0, rel=0.05)
 
 
-def test_fit_recovers_the_simulation_moduli_with_the_chains_end_loop():
-    # the option of eq. D7 (end_loop "instanton", neck False, its own constants): the end
-    # loop's table moves with Kb (b/A and a), smoothly enough for the fit
+def test_fit_recovers_the_simulation_moduli_with_the_scaling_end_loop():
+    # the default's end loop is eq. D7's (its table moves with Kb, b/A and a, smoothly enough
+    # for the fit: the test above); the option end_loop "scaling" (with the neck and its own
+    # constants, the default before the fourth session of 2026-12-24) recovers them too
     data = _load()
     fit = fit_hat_curves(data, "domains", free=("bend_modulus", "twist_modulus"),
                          fixed={"segment_length": SIMULATION_SEGMENT_NM},
                          initial={"bend_modulus": 225.0, "twist_modulus": 390.0},
-                         model_options={"neck": False, "end_loop": "instanton"},
+                         model_options={"end_loop": "scaling"},
                          use_torque=True)
     assert fit.success
     assert fit.values["bend_modulus"] == pytest.approx(205.0, rel=0.05)

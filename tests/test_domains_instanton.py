@@ -129,7 +129,16 @@ def test_continuum_is_the_limit_of_the_slices():
 def test_defaults_are_the_options_own_calibration(model):
     assert model.defaults()["confinement"] == D.INSTANTON_CONSTANTS[False]["confinement"]
     assert model.defaults()["loop_free_energy"] == D.INSTANTON_CONSTANTS[False]["loop_free_energy"]
-    assert get_model("domains").defaults()["confinement"] == D.DEFAULT_CONFINEMENT
+    # the default model is this option (fourth session of 2026-12-24); the scaling end loop
+    # keeps its own constants, with and without the neck, and the neck follows the end loop
+    assert get_model("domains").defaults() == model.defaults()
+    assert get_model("domains").options["neck"] is False
+    assert D.DEFAULT_CONFINEMENT == D.INSTANTON_CONSTANTS[False]["confinement"]
+    for neck in (None, True, False):
+        sc = get_model("domains", end_loop="scaling", neck=neck)
+        assert sc.defaults()["confinement"] == D.SCALING_CONFINEMENT
+        assert sc.defaults()["loop_free_energy"] == D.SCALING_LOOP_FREE_ENERGY_KT
+        assert sc.options["neck"] is (neck is not False)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PlectonemeWarning)
         c = model.curve(2.0, np.arange(0.0, 14.0, 0.25), {"length": 750.0, "segment_length": 3.0})
@@ -159,8 +168,8 @@ def test_continuum_weight_is_a_scaling_law():
 
 
 def test_command_line_end_loop(tmp_path):
-    # plectoneme curve/fit --end-loop instanton: the option with neck off and its constants,
-    # recorded in the JSON's parameters; refused for any other model
+    # plectoneme curve/fit --end-loop instanton: the end loop with neck off and its
+    # constants, recorded in the JSON's parameters; refused for any other model
     import json
     import subprocess
     import sys
@@ -172,6 +181,16 @@ def test_command_line_end_loop(tmp_path):
     prm = json.loads(out.stdout)["parameters"]
     assert prm["end_loop"] == "instanton" and prm["neck"] is False
     assert prm["confinement"] == D.INSTANTON_CONSTANTS[False]["confinement"]
+    # the default end loop is this one; --end-loop scaling is the model before, with the
+    # neck and its own constants
+    out = subprocess.run(run + ["--model", "domains"], capture_output=True, text=True,
+                         check=True)
+    assert json.loads(out.stdout)["parameters"] == prm
+    out = subprocess.run(run + ["--model", "domains", "--end-loop", "scaling"],
+                         capture_output=True, text=True, check=True)
+    sc = json.loads(out.stdout)["parameters"]
+    assert sc["end_loop"] == "scaling" and sc["neck"] is True
+    assert sc["loop_free_energy"] == D.SCALING_LOOP_FREE_ENERGY_KT
     bad = subprocess.run(run + ["--model", "marko2007", "--end-loop", "instanton"],
                          capture_output=True, text=True, check=False)
     assert bad.returncode != 0 and "--end-loop applies to domains only" in bad.stderr

@@ -64,14 +64,15 @@ def test_diameter_below_the_hard_core_range_is_refused(model):
 
 def test_plateau_torque_rises_with_the_hard_core(model):
     # a thicker superhelix needs a larger torque to hold its writhe, and its lower writhe
-    # per length makes the post-buckling slope steeper (Marko-Siggia; here d = 1-8 nm)
-    # (at d = 8 nm the plateau torque is beyond the end loop's eq.-18 cut, m > 0.56, which
-    # the model says; it nears the stretched state's limit from about 17.75 turns, beyond the
-    # window)
+    # per length makes the post-buckling slope steeper (Marko-Siggia; here d = 1-7 nm)
+    # (at d = 7 nm the plateau torque is beyond the end loop's eq.-18 cut, m > 0.56, which
+    # the model says; with the scaling end loop, the default until the fourth session of
+    # 2026-12-24, d = 8 nm was inside the window, but with the chain's end loop (eq. D7)
+    # it buckles at 11 turns and nears the stretched state's limit from 15.25, inside it)
     t = np.arange(0.0, 17.0 + 1e-9, 0.25)
     rows = [model.curve(2.0, t, {"diameter": d}).transition() for d in (1.0, 2.0, 4.0)]
-    with pytest.warns(PlectonemeWarning, match="beyond m = 0.56"):   # its plateau: m 0.57
-        rows.append(model.curve(2.0, t, {"diameter": 8.0}).transition())
+    with pytest.warns(PlectonemeWarning, match="beyond m = 0.56"):   # its plateau: m 0.6
+        rows.append(model.curve(2.0, t, {"diameter": 7.0}).transition())
     plateau = [r["plateau_torque_pNnm"] for r in rows]
     slope = [r["post_buckling_slope_nm_per_turn"] for r in rows]
     assert all(np.isfinite(plateau)) and all(np.diff(plateau) > 1.0)

@@ -29,12 +29,13 @@ import numpy as np
 from .curves import TRANSITION_QUANTITIES, HatCurve
 
 #: the models of the table: (label, registry name, options)
-#: the column of the domains model with the end loop of eq. (D7)
-INSTANTON_LABEL = "domains (instanton loop)"
+#: the column of the domains model with the scaling end loop and the neck (eq. D4), the
+#: default until the fourth session of 2026-12-24 (the default's end loop is eq. D7's)
+SCALING_LABEL = "domains (scaling loop)"
 MODELS: tuple[tuple[str, str, dict[str, object]], ...] = (
     ("domains", "domains", {}),
-    # the end loop's weight computed on the discrete chain (eq. D7), with its own constants
-    (INSTANTON_LABEL, "domains", {"neck": False, "end_loop": "instanton"}),
+    # the end loop's Boltzmann factor with the scaling measure, with its own constants
+    (SCALING_LABEL, "domains", {"end_loop": "scaling"}),
     ("marko2007", "marko2007", {}),
     ("purohit2008 free energy", "purohit2008", {"closure": "free-energy"}),
     ("purohit2008 constant torque", "purohit2008", {"closure": "constant-torque"}),

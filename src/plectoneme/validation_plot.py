@@ -43,7 +43,7 @@ from .validation import (
 #: 5 pN since the second session of 2026-12-24)
 FORCES_PN = (0.4, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0)
 LENGTHS_NM = (375.0, 500.0, 750.0, 1000.0, 1500.0, 2000.0, 3000.0)
-_COLORS = {"domains": "C3", "domains (instanton loop)": "C4", "marko2007": "C0",
+_COLORS = {"domains": "C3", "domains (scaling loop)": "C4", "marko2007": "C0",
            "purohit2008 free energy": "C2", "purohit2008 constant torque": "C1"}
 
 

@@ -120,15 +120,20 @@ def test_domains_pre_buckling_torque_is_the_simulations():
         assert cont < disc
 
 
-def test_pre_buckling_writhe_at_low_force_is_the_simulations():
+@pytest.mark.parametrize("end_loop, rel", [("scaling", 0.03), ("instanton", 0.07)])
+def test_pre_buckling_writhe_at_low_force_is_the_simulations(end_loop, rel):
     """docs/domains-history.md, finding 14: with the stretched part on the whole sphere and each bond's
     writhe from the nearer pole, the domains model holds the simulated molecule's writhe
     before buckling at 0.5 pN (reference sweep docs/data/F0.5_L750_points.csv: 0.540 and
     0.622 turns at 2.5 and 2.75 turns), where the forward hemisphere's bare stretched part
-    (the definition until 2026-12-24) holds 14-18% less."""
+    (the definition until 2026-12-24) holds 14-18% less.  With the scaling end loop the
+    loops carry < 1.5% of it (within 3%); with the end loop from the chain (eq. D7, the
+    default) the curls carry 6-11% and the total is 3.7% and 6.2% high (0.560, 0.661): its
+    curls are too frequent before buckling at 0.5 pN (docs/models.md, "domains", at a
+    glance)."""
     with open(DATA / "F0.5_L750_points.csv") as fh:
         rows = {float(r["turns"]): r for r in csv.DictReader(fh)}
-    m = get_model("domains")
+    m = get_model("domains", end_loop=end_loop)
     turns = np.array([2.5, 2.75])
     res = m.solve(0.5, turns, {"segment_length": 3.0}, with_division=True)
     model = (np.asarray(res["writhe_stretched_turns"]) + res["writhe_loops_turns"]
@@ -138,7 +143,9 @@ def test_pre_buckling_writhe_at_low_force_is_the_simulations():
         r = rows[float(t)]
         assert float(r["p_buckled"]) < 0.02
         sim, tau = float(r["writhe_turns"]), float(r["torque_pNnm"])
-        assert wm == pytest.approx(sim, rel=0.03)
+        assert wm == pytest.approx(sim, rel=rel)
+        if end_loop == "instanton":
+            assert wm > sim  # the curls' excess, not noise
         h = 0.01
         w_hemi = (750.0 / 3.0) * KT * (hemi(0.5, tau + h) - hemi(0.5, tau - h)) / (2 * h) / (
             2 * math.pi)
@@ -167,10 +174,15 @@ def test_coarse_chain_collapse_limits_the_torque_range():
     assert t["m_valid"][-1][(a >= 30) & (a <= 60)].max() <= 0.64
     kT = KB_PN_NM_PER_K * 280.0
     assert W.max_torque(5.0, 120.0, kT, 3.0) < W.max_torque(5.0, 120.0, kT)
-    m = get_model("domains")
     prm = {"length": 750.0, "bend_modulus": 120.0, "twist_modulus": 300.0,
            "temperature": 280.0, "segment_length": 3.0}
     turns = np.arange(0.0, 28.01, 0.5)
+    # the default end loop (eq. D7) is the chain's own, which this coarse a chain does not
+    # have at 5 pN (b / lambda = 0.61): refused, naming the force's range
+    from plectoneme.errors import ParameterError
+    with pytest.raises(ParameterError, match=r"force must be in \[.*\] pN for end_loop"):
+        get_model("domains").curve(5.0, turns, prm)
+    m = get_model("domains", end_loop="scaling")
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
         c = m.curve(5.0, turns, prm)

@@ -451,29 +451,32 @@ def purohit_options(args: argparse.Namespace, model_name: str,
     return given
 
 
-#: the domains model's end loops (eq. D7; docs/models.md): scaling (the default) or the
-#: discrete chain's computed weight, which goes with neck off and its own constants
-END_LOOP_CHOICES: tuple[str, ...] = ("scaling", "instanton")
+#: the domains model's end loops (eq. D7; docs/models.md): the chain's computed weight
+#: (the default, without the neck term) or the scaling one (with it), each with its own
+#: calibrated constants
+END_LOOP_CHOICES: tuple[str, ...] = ("instanton", "scaling")
 
 
 def add_domains_options(p: argparse.ArgumentParser) -> None:
     """``--end-loop`` (default None: refused for other models when given)."""
     p.add_argument("--end-loop", dest="end_loop", choices=list(END_LOOP_CHOICES), default=None,
-                   help="domains only: the end loop's weight, 'scaling' (the default) or "
-                        "'instanton' (eq. D7: the chain's own Gaussian weight about the Coyne "
-                        "loop, without the neck term, with its own calibrated constants; "
-                        "docs/models.md) (default: scaling)")
+                   help="domains only: the end loop's weight, 'instanton' (eq. D7: the "
+                        "chain's own Gaussian weight about the Coyne loop, without the neck "
+                        "term) or 'scaling' (the Coyne loop's Boltzmann factor with the "
+                        "scaling measure and the neck term of eq. D4, the default before "
+                        "2026-12-24), each with its own calibrated constants; docs/models.md "
+                        "(default: instanton)")
 
 
 def domains_options(args: argparse.Namespace, model_name: str) -> dict[str, Any]:
-    """The domains options given (end_loop, and neck off with 'instanton'); refused (one
-    line) for any other model."""
+    """The domains options given (end_loop; the neck follows it, on with 'scaling' and off
+    with 'instanton', as each was calibrated); refused (one line) for any other model."""
     v = getattr(args, "end_loop", None)
     if v is None:
         return {}
     if model_name != "domains":
         refuse_unless("--end-loop", "domains", model_name)
-    return {"end_loop": v, "neck": v != "instanton"}
+    return {"end_loop": v}
 
 
 def add_json(p: argparse.ArgumentParser, what: str = "the result") -> None:

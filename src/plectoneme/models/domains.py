@@ -35,14 +35,20 @@ Ingredients (docs/models.md, section "domains", has sources and equation numbers
   at hard-core diameter d, writhe sin(2 alpha) / (4 pi r) per length: Purohit eqs. 14-15).
 * C: one end loop, the Coyne localizing solution of Section 3 at the torque tau:
   eps0 = 8 sqrt(Kb F) [sqrt(1 - m^2) - m arccos m], m = tau / (2 sqrt(Kb F)); writhe
-  (2/pi) arccos m; extension deficit 4 lambda sqrt(1 - m^2); loop length 2 s1 (eq. 18 cut)
-  taken out of the fluctuating part (the Section-4 three-region correction, eqs. 33-34),
-  plus the effective loop free energy ``loop_free_energy`` (kT).
+  (2/pi) arccos m; extension deficit 4 lambda sqrt(1 - m^2).  By default (end_loop
+  "instanton", eq. D7) the loop weighs its Gaussian weight on the chain about that
+  solution, w = exp(Q(F, m) - eps0/kT) per nm (``plectoneme.loop_weight``'s table), a curl
+  being the discrete state of weight Lfree w and a domain that times exp(-loop_free_energy)
+  (the junction to the superhelix) per Lp / lambda.  With end_loop "scaling" (the default
+  until the fourth session of 2026-12-24): the loop length 2 s1 (eq. 18 cut) taken out of
+  the fluctuating part (the Section-4 three-region correction, eqs. 33-34), a measure
+  1/lambda per position, plus the effective loop free energy ``loop_free_energy`` (kT).
 * W_n = (Lfree^n / n!) (Lp^(n-1) / (n-1)!) / lambda^(2n): domain positions on the free
   length Lfree = L - Lp - (n + 1) l_x of the stretched part (surface and bead walls exclude
   half a loop each) and the division of Lp among n domains (Emanuel, Lanzani & Schiessel
   2013; Segers et al. 2024); a domain with no helix is a curl (Marko & Neukirch 2012).
-* the neck of each domain (eq. D4, option ``neck``, default on): the two strands meet at
+* the neck of each domain (eq. D4, option ``neck``, on with end_loop "scaling" and off
+  with "instanton" by default, as each was calibrated): the two strands meet at
   the base of the superhelix, a contact whose weight is its area times F / (2 pi kT lambda
   h(m)) (the legs' relative thermal displacement has variance (kT lambda / F) h(m) in each
   of the two directions across the domain): free energy -kT ln(F l0^2 / (kT lambda)),
@@ -92,9 +98,10 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
                         1.85059, 1.84124, 1.83096, 1.81965, 1.80717, 1.79332, 1.77789, 1.76053,
                         1.74080, 1.71803, 1.69117, 1.65841, 1.61606])
 
-#: calibrated effective constants (docs/models.md, "domains: calibration")
-DEFAULT_CONFINEMENT = 0.562
-DEFAULT_LOOP_FREE_ENERGY_KT = -4.50
+#: calibrated effective constants of end_loop "scaling" (docs/models.md, "domains:
+#: calibration"); the default end loop, "instanton", has its own (INSTANTON_CONSTANTS)
+SCALING_CONFINEMENT = 0.562
+SCALING_LOOP_FREE_ENERGY_KT = -4.50
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
@@ -208,6 +215,10 @@ END_LOOPS = ("scaling", "instanton")
 #: from the chain"); they are that option's defaults
 INSTANTON_CONSTANTS = {False: {"confinement": 0.570, "loop_free_energy": 0.43},
                        True: {"confinement": 0.553, "loop_free_energy": -2.48}}
+#: the default model's constants (end_loop "instanton" without the neck, from the first
+#: session of 2026-12-24 on; "scaling" with the neck, SCALING_*, before it)
+DEFAULT_CONFINEMENT = INSTANTON_CONSTANTS[False]["confinement"]
+DEFAULT_LOOP_FREE_ENERGY_KT = INSTANTON_CONSTANTS[False]["loop_free_energy"]
 
 
 # ----------------------------------------------------------------------------------------
@@ -731,8 +742,8 @@ class DomainParams:
     stretched: str = "exact"  # twist part of the stretched chain: "exact" (W1) or "moroz-nelson"
     detector: str = "fluctuating"  # how a domain is detected (DETECTORS)
     segment_length: float = 0.0  # nm; > 0: the stretched part is the simulator's discrete chain
-    neck: bool = True  # eq. (D4): each domain's neck contact, weight F l0^2 / (kT lambda)
-    end_loop: str = "scaling"  # eq. (D7): the end loop's weight (END_LOOPS)
+    neck: bool = False  # eq. (D4): each domain's neck contact, weight F l0^2 / (kT lambda)
+    end_loop: str = "instanton"  # eq. (D7): the end loop's weight (END_LOOPS)
 
     @property
     def kT(self) -> float:
@@ -1346,12 +1357,15 @@ class Domains(Model):
     ``confinement`` (c, dimensionless) and ``loop_free_energy`` (kT per domain, including
     the prefactor of the neck term).  Options: ``stretched`` ("exact": eq. W1 or the
     discrete chain's table; "moroz-nelson"), ``detector`` ("fluctuating", the default:
-    eqs. D5-D6; "superhelix", "lollipop") and
-    ``neck`` (True: eq. D4, each domain's weight times F l0^2 / (kT lambda), l0 = 1 nm;
-    False: the model before it, whose own calibration was c = 0.580, loop_free_energy =
-    -1.54 kT) and ``end_loop`` ("scaling", the default; "instanton": eq. D7, the end loop's
-    weight computed on the discrete chain, segment_length > 0, with its own calibrated
-    constants INSTANTON_CONSTANTS as defaults).
+    eqs. D5-D6; "superhelix", "lollipop"), ``end_loop`` ("instanton", the default from the
+    fourth session of 2026-12-24: eq. D7, the end loop's weight computed on the chain, the
+    discrete one for segment_length > 0, the continuum's otherwise; "scaling": the Coyne
+    loop's Boltzmann factor with the scaling measure, the default before) and ``neck``
+    (None, the default: on with "scaling", off with "instanton", as each was calibrated;
+    True: eq. D4, each domain's weight times F l0^2 / (kT lambda), l0 = 1 nm).  Each
+    end loop's calibrated constants are its defaults: INSTANTON_CONSTANTS[neck], or
+    SCALING_CONFINEMENT and SCALING_LOOP_FREE_ENERGY_KT (also with neck=False, whose own
+    calibration was c = 0.580, loop_free_energy = -1.54 kT).
     """
 
     name = "domains"
@@ -1379,26 +1393,29 @@ class Domains(Model):
     )
 
     def __init__(self, stretched: str = "exact", detector: str = "fluctuating",
-                 neck: bool = True, end_loop: str = "scaling"):
+                 neck: bool | None = None, end_loop: str = "instanton"):
         if stretched not in STRETCHED:
             raise ParameterError(f"stretched must be one of {', '.join(STRETCHED)}, "
                                  f"got {stretched!r}")
         if detector not in DETECTORS:
             raise ParameterError(f"detector must be one of {', '.join(DETECTORS)}, "
                                  f"got {detector!r}")
-        if neck not in NECKS or not isinstance(neck, bool):
-            raise ParameterError(f"neck must be True or False, got {neck!r}")
         if end_loop not in END_LOOPS:
             raise ParameterError(f"end_loop must be one of {', '.join(END_LOOPS)}, "
                                  f"got {end_loop!r}")
+        if neck is None:  # each end loop with the neck of its calibration
+            neck = end_loop == "scaling"
+        if neck not in NECKS or not isinstance(neck, bool):
+            raise ParameterError(f"neck must be True or False, got {neck!r}")
         self.options: dict[str, Any] = {"stretched": stretched, "detector": detector,
                                         "neck": neck, "end_loop": end_loop}
-        if end_loop == "instanton":
-            # the option's own calibrated constants are its specs' defaults (every caller,
-            # the fit included, reads the defaults from the specs)
-            own = INSTANTON_CONSTANTS[neck]
-            self.specs = tuple(replace(sp, default=own[sp.name]) if sp.name in own else sp
-                               for sp in self.specs)
+        # each end loop's own calibrated constants are its specs' defaults (every caller,
+        # the fit included, reads the defaults from the specs)
+        own = (INSTANTON_CONSTANTS[neck] if end_loop == "instanton" else
+               {"confinement": SCALING_CONFINEMENT,
+                "loop_free_energy": SCALING_LOOP_FREE_ENERGY_KT})
+        self.specs = tuple(replace(sp, default=own[sp.name]) if sp.name in own else sp
+                           for sp in self.specs)
 
     def domain_params(self, force: float, params: Mapping[str, object] | None) -> DomainParams:
         p = self.resolve(params)
