@@ -244,3 +244,26 @@ def test_trap_keeps_the_models_warnings_for_its_balanced_points():
     assert any("does not see" in s for s in msgs)  # the model's own, for balanced points
     assert c.state[-1] == "no-solution" and np.isnan(n_mol[-1])
     assert np.all(np.isfinite(c.extension_nm[:-1]))
+
+
+def test_get_model_refuses_options_the_model_does_not_take():
+    # a misspelt or misplaced option is an error naming what the model takes (it was
+    # dropped silently: get_model("domains", end_lop="scaling") gave the default model)
+    from plectoneme.models import MODEL_OPTIONS
+
+    with pytest.raises(ParameterError, match=r"model domains takes the options stretched, "
+                                             r"detector, neck, end_loop; got end_lop"):
+        get_model("domains", end_lop="scaling")
+    with pytest.raises(ParameterError, match="model marko2007 takes no options; got closure"):
+        get_model("marko2007", closure="constant-torque")
+    with pytest.raises(ParameterError, match="got neck"):
+        get_model("purohit2008", neck=False)
+    # every listed option is the constructor's: each model accepts its own defaults
+    import inspect
+
+    from plectoneme.models import REGISTRY
+    for name, opts in MODEL_OPTIONS.items():
+        sig = inspect.signature(REGISTRY[name].__init__)
+        assert set(opts) == set(sig.parameters) - {"self"}
+        m = get_model(name, **{k: sig.parameters[k].default for k in opts})
+        assert m.options == get_model(name).options

@@ -111,7 +111,7 @@ from .data import (
     write_hat_data,
 )
 from .errors import DataError, NoSolutionError, ParameterError, PlectonemeError
-from .models import get_model
+from .models import MODEL_OPTIONS, get_model
 from .models.base import Model, ParamSpec
 
 #: offsets fitted on top of every model's own parameters
@@ -571,8 +571,8 @@ class _Problem:
         return self.penalised(self.raw(p))
 
 
-#: the options of the domains model (get_model("domains", ...))
-DOMAINS_OPTIONS = ("stretched", "detector", "neck", "end_loop")
+#: the options of the domains model (get_model("domains", ...); one list, the registry's)
+DOMAINS_OPTIONS = MODEL_OPTIONS["domains"]
 
 
 def fit_hat_curves(data: HatData, model: str = "marko2007",

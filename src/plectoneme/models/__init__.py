@@ -18,18 +18,26 @@ from .trap import trap_curve
 MODEL_NAMES: tuple[str, ...] = ("purohit2008", "marko2007", "moroz-nelson", "wlc", "domains")
 
 
+#: the options each model takes (its constructor's keywords); the others take none
+MODEL_OPTIONS: dict[str, tuple[str, ...]] = {
+    "purohit2008": ("closure", "helix_energy", "fluctuation", "buckling", "end_correction"),
+    "domains": ("stretched", "detector", "neck", "end_loop"),
+}
+
+
 def get_model(name: str, **options: Any) -> Model:
     """The model called ``name``; ``options`` go to purohit2008 (closure, ...) and to
-    domains (``stretched``, ``detector``, ``neck``, ``end_loop``); the other models take none
-    (and ignore them)."""
+    domains (``stretched``, ``detector``, ``neck``, ``end_loop``); the other models take
+    none.  An option the model does not take is a ParameterError (it was dropped silently
+    before the fourth session of 2026-12-24: a misspelt option gave the default model)."""
     if name not in REGISTRY:
         raise ParameterError(f"model must be one of {', '.join(MODEL_NAMES)}, got {name!r}")
-    if name == "domains":
-        options = {k: v for k, v in options.items() if k in ("stretched", "detector", "neck",
-                                                          "end_loop")}
-    elif options and name != "purohit2008":
-        options = {}
+    allowed = MODEL_OPTIONS.get(name, ())
+    unknown = sorted(set(options) - set(allowed))
+    if unknown:
+        takes = f"takes the options {', '.join(allowed)}" if allowed else "takes no options"
+        raise ParameterError(f"model {name} {takes}; got {', '.join(unknown)}")
     return REGISTRY[name](**options)
 
 
-__all__ = ["MODEL_NAMES", "Model", "ParamSpec", "get_model", "trap_curve"]
+__all__ = ["MODEL_NAMES", "MODEL_OPTIONS", "Model", "ParamSpec", "get_model", "trap_curve"]
