@@ -474,7 +474,8 @@ def loop_prefactor(force: float, kb: float, T: float, b: float) -> tuple[np.ndar
         raise ParameterError(
             f"force must be in [{f_min:.3g}, {f_max:.3g}] pN for end_loop='instanton' at "
             f"segment {b:g} nm, Kb {kb:g} pN nm^2, {T:g} K (the discrete chain's end loop: "
-            f"beyond, b is too large against lambda = sqrt(Kb/F)), got {force:g}")
+            f"beyond, b is too large against lambda = sqrt(Kb/F); end_loop 'scaling' has "
+            f"no such bound), got {force:g}")
     q = (1.0 - w) * lo[0] + w * hi[0] - math.log(b)
     dq = (1.0 - w) * lo[1] + w * hi[1]
     return np.polyfit(PREFACTOR_M, q, 2), np.polyfit(PREFACTOR_M, dq, 2)
@@ -495,7 +496,8 @@ def _continuum_prefactor(force: float, kb: float, kT: float, a: float
         raise ParameterError(
             f"force must be in [{lo:.3g}, {hi:.3g}] pN for end_loop='instanton' in the "
             f"continuum at Kb {kb:g} pN nm^2 (the end loop's table: Kb F / kT^2 in "
-            f"[{math.exp(float(x[0])):.3g}, {math.exp(float(x[-1])):.3g}]), got {force:g}")
+            f"[{math.exp(float(x[0])):.3g}, {math.exp(float(x[-1])):.3g}]; end_loop "
+            f"'scaling' has no such bound), got {force:g}")
     val = vals[0] - 0.5 * math.log(kb / force)
     der = vals[1] + 0.5
     return np.polyfit(PREFACTOR_M, val, 2), np.polyfit(PREFACTOR_M, der, 2)
