@@ -148,3 +148,7 @@ plectoneme simulate --force 0.4 --length 750 --turns 3 3.25 3.5 3.75 4 4.25 4.5 
 # the same session, 08:55 UTC on, both cores: a 4x longer ladder over the 0.4 pN
 # post-buckling window (the main sweep's points there are flagged), merged as "plateau"
 plectoneme simulate --force 0.4 --length 750 --turns 4.5 5 5.5 6 6.5 7 7.5 8 8.5 9 9.5 10 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.4_L750_plateau > $RUNS/F0.4_L750_plateau.log 2>&1
+# F0.5_L1500 (fourth session of 2026-12-24, 10:04 UTC on, both cores): a blind test of the
+# default model (end loop of eq. D7) at low force and twice the length, where every miss
+# at 750 nm is (predictions in docs/predictions/F0.5_L1500.json, committed before the start)
+plectoneme simulate --force 0.5 --length 1500 --turns 0 2 4 5 5.5 6 6.25 6.5 6.75 7 7.25 7.5 7.75 8 8.5 9 10 11 12 13 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F0.5_L1500 > $RUNS/F0.5_L1500.log 2>&1
