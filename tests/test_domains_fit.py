@@ -68,3 +68,22 @@ def test_fit_recovers_the_simulation_moduli_with_the_scaling_end_loop():
     assert fit.success
     assert fit.values["bend_modulus"] == pytest.approx(205.0, rel=0.05)
     assert fit.values["twist_modulus"] == pytest.approx(431.0, rel=0.05)
+
+
+def test_the_issues_fit_command_recovers_the_moduli(capsys):
+    # issue 11's contract, as a user runs it: `plectoneme fit docs/data/F2_L750_points.csv
+    # --model domains --free bend_modulus,twist_modulus` (the default model, its default
+    # continuum stretched part, extension only, the file's errors not read: unit weights)
+    import json
+
+    from plectoneme.cli import main
+
+    path = CANDIDATES[0]
+    if not path.exists():
+        pytest.skip(f"{path} is not in this checkout")
+    rc = main(["fit", str(path), "--model", "domains", "--free", "bend_modulus,twist_modulus",
+               "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    assert out["parameters"]["bend_modulus"]["value"] == pytest.approx(205.0, rel=0.05)
+    assert out["parameters"]["twist_modulus"]["value"] == pytest.approx(431.0, rel=0.05)
