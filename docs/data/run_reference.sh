@@ -152,3 +152,6 @@ plectoneme simulate --force 0.4 --length 750 --turns 4.5 5 5.5 6 6.5 7 7.5 8 8.5
 # default model (end loop of eq. D7) at low force and twice the length, where every miss
 # at 750 nm is (predictions in docs/predictions/F0.5_L1500.json, committed before the start)
 plectoneme simulate --force 0.5 --length 1500 --turns 0 2 4 5 5.5 6 6.25 6.5 6.75 7 7.25 7.5 7.75 8 8.5 9 10 11 12 13 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F0.5_L1500 > $RUNS/F0.5_L1500.log 2>&1
+# the same session, 11:10 UTC on, both cores: a longer transition ladder at 0.5 pN, 1500 nm
+# (the main sweep's jump error is 3.4 nm and two of its transition points are flagged)
+plectoneme simulate --force 0.5 --length 1500 --turns 5.5 5.75 6 6.25 6.5 6.75 7 7.25 7.5 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.5_L1500_transition > $RUNS/F0.5_L1500_transition.log 2>&1
