@@ -11,7 +11,9 @@ the group that holds the end loop has contacts down to the smallest separation t
 criterion allows (the loop's legs first come within 10 nm there), a group made by the
 strands' pairing drifting along the superhelix, or the stem of a branched plectoneme, has
 none near it.  A *tip* is a group whose smallest (j - i) b is below ``--tip-nm`` (default
-90 nm: the 45-nm criterion plus half of the 0.5-pN end loop's contour).  Prints per
+150 nm: the 45-nm criterion plus about the 0.4-pN end loop's contour, 81 nm, and the
+spread of where its legs first come within 10 nm; the groups' smallest separations at
+0.5 pN run from 45 to about 150 nm and then thin out).  Prints per
 snapshot class the mean number of groups and of tips, the histogram of the groups'
 smallest separations, and how often a snapshot has two tips inside one group's span (a
 branched plectoneme: two end loops sharing one stem).  The domains model has one end loop
@@ -63,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("dir")
     ap.add_argument("--segment", type=float, default=3.0, help="segment length b (nm)")
-    ap.add_argument("--tip-nm", type=float, default=90.0)
+    ap.add_argument("--tip-nm", type=float, default=150.0)
     ap.add_argument("--json", help="write the summary here")
     a = ap.parse_args(argv)
     files = sorted(glob.glob(str(Path(a.dir) / "snapshot_*.xyz")))
