@@ -111,7 +111,9 @@ def calibrate(table: dict[str, np.ndarray], error_scale: float = 1.0,
     c = curve(sol.x)
     return {
         "force_pN": F, "length_nm": params.get("length", 750.0), "points": int(t.size),
-        "segment_length_nm": segment_length, "options": dict(options or {}),
+        "segment_length_nm": segment_length,
+        # the options as the model resolved them (the neck follows the end loop unless given)
+        "options": {k: model.options[k] for k in ("end_loop", "neck")},
         "error_scale": error_scale, "used_p_buckled": bool(have_p),
         "confinement": float(sol.x[0]), "confinement_err": float(err[0]),
         "loop_free_energy_kT": float(sol.x[1]), "loop_free_energy_kT_err": float(err[1]),
@@ -145,8 +147,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     table = read_table(args.csv)
     r = calibrate(table, args.error_scale, not args.no_p_buckled, args.segment_length,
-                  {"end_loop": args.end_loop, "neck": (args.end_loop == "scaling" if args.neck is None
-                                                     else args.neck)})
+                  {"end_loop": args.end_loop,
+                   **({} if args.neck is None else {"neck": args.neck})})
     print(f"data: {args.csv} (F = {r['force_pN']:g} pN, L = {r['length_nm']:g} nm, "
           f"model segment {r['segment_length_nm']:g} nm, options {r['options']}, "
           f"{r['points']} points, error scale {r['error_scale']:g}, "

@@ -7,6 +7,7 @@ import importlib.util
 import math
 from pathlib import Path
 
+import _shapes
 import numpy as np
 import pytest
 
@@ -29,21 +30,13 @@ def hairpin(b: float = 3.0, tail: int = 60, arm: int = 30) -> tuple[np.ndarray, 
     pts = [np.array([0.0, 0.0, 0.0])]
     for _ in range(tail):
         pts.append(pts[-1] + [0.0, 0.0, b])
-    for _ in range(arm):
-        pts.append(pts[-1] + [b, 0.0, 0.0])
-    R = b / (2.0 * math.sin(math.pi / 8))
-    centre = pts[-1] + [0.0, R, 0.0]
-    for k in range(1, 5):
-        a = -math.pi / 2 + k * math.pi / 4
-        pts.append(centre + [R * math.cos(a), R * math.sin(a), 0.0])
-    apex = len(pts) - 3
-    for _ in range(arm):
-        pts.append(pts[-1] + [-b, 0.0, 0.0])
+    apex = len(pts) + arm + 1
+    pts += _shapes.hairpin(pts[-1], arm, b)
     for _ in range(tail):
         pts.append(pts[-1] + [0.0, 0.0, b])
     pos = np.array(pts)
     assert np.allclose(np.linalg.norm(np.diff(pos, axis=0), axis=1), b)
-    return pos, apex, R
+    return pos, apex, _shapes.semicircle_radius(b)
 
 
 def test_profile_of_an_ideal_domain_is_its_strand_separation(lp):

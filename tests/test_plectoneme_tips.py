@@ -4,9 +4,9 @@ finding 19)."""
 from __future__ import annotations
 
 import importlib.util
-import math
 from pathlib import Path
 
+import _shapes
 import numpy as np
 import pytest
 
@@ -23,28 +23,12 @@ def tips():
     return mod
 
 
-def _hairpin(start: np.ndarray, arm: int) -> list[np.ndarray]:
-    """Out along +x for ``arm`` bonds, round a semicircle of four bonds (the strands
-    2R = 7.84 nm apart), back along -x: the vertices after ``start``."""
-    pts = [start]
-    for _ in range(arm):
-        pts.append(pts[-1] + [B, 0.0, 0.0])
-    R = B / (2.0 * math.sin(math.pi / 8))
-    centre = pts[-1] + [0.0, R, 0.0]
-    for k in range(1, 5):
-        a = -math.pi / 2 + k * math.pi / 4
-        pts.append(centre + [R * math.cos(a), R * math.sin(a), 0.0])
-    for _ in range(arm):
-        pts.append(pts[-1] + [-B, 0.0, 0.0])
-    return pts[1:]
-
-
 def _chain(n_hairpins: int, arm: int = 40, tail: int = 40) -> np.ndarray:
     pts = [np.zeros(3)]
     for _ in range(tail):
         pts.append(pts[-1] + [0.0, 0.0, B])
     for _ in range(n_hairpins):
-        pts += _hairpin(pts[-1], arm)
+        pts += _shapes.hairpin(pts[-1], arm, B)
         for _ in range(tail):   # far from the last hairpin before the next one
             pts.append(pts[-1] + [0.0, 0.0, B])
     pos = np.array(pts)

@@ -215,7 +215,7 @@ END_LOOPS = ("scaling", "instanton")
 #: from the chain"); they are that option's defaults
 INSTANTON_CONSTANTS = {False: {"confinement": 0.570, "loop_free_energy": 0.43},
                        True: {"confinement": 0.553, "loop_free_energy": -2.48}}
-#: the default model's constants (end_loop "instanton" without the neck, from the first
+#: the default model's constants (end_loop "instanton" without the neck, from the fourth
 #: session of 2026-12-24 on; "scaling" with the neck, SCALING_*, before it)
 DEFAULT_CONFINEMENT = INSTANTON_CONSTANTS[False]["confinement"]
 DEFAULT_LOOP_FREE_ENERGY_KT = INSTANTON_CONSTANTS[False]["loop_free_energy"]
