@@ -155,3 +155,9 @@ plectoneme simulate --force 0.5 --length 1500 --turns 0 2 4 5 5.5 6 6.25 6.5 6.7
 # the same session, 11:10 UTC on, both cores: a longer transition ladder at 0.5 pN, 1500 nm
 # (the main sweep's jump error is 3.4 nm and two of its transition points are flagged)
 plectoneme simulate --force 0.5 --length 1500 --turns 5.5 5.75 6 6.25 6.5 6.75 7 7.25 7.5 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.5_L1500_transition > $RUNS/F0.5_L1500_transition.log 2>&1
+# F0.75_L1500 (fifth session of 2026-12-24, 12:19 UTC on, both cores): a blind test of the
+# default model at 0.75 pN and twice the length, where the 750-nm jump misses by -10%
+# (predictions in docs/predictions/F0.75_L1500.json, committed before the start); the main
+# ladder (unbuckled, plateau) and then a longer transition ladder, one after the other
+plectoneme simulate --force 0.75 --length 1500 --turns 0 2 4 6 9.5 10 10.5 11 12 13 14 15 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F0.75_L1500 > $RUNS/F0.75_L1500.log 2>&1
+plectoneme simulate --force 0.75 --length 1500 --turns 7 7.25 7.5 7.75 8 8.25 8.5 8.75 9 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.75_L1500_transition > $RUNS/F0.75_L1500_transition.log 2>&1
