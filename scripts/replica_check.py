@@ -10,7 +10,7 @@ then the buckling turns and the jump of each, by the sweep's own code
 (``sweep.sweep_summary``) on the same turns only, so that the two are computed alike.
 With ``--window-from docs/data/F{F}_L{L}_summary.csv`` also the post-buckling slope and
 plateau torque of both over the reference's window (its buckling turns + 1 to + 6), by the
-summaries' own weighted fits (``curves``), for replicas of post-buckling points.
+summaries' own fits (``curves``: an unweighted line and a plain mean), for replicas of post-buckling points.
 If the errors are honest, z is Student's t with about 6 degrees of freedom (each error from
 4 chains' scatter), not a unit normal: chi^2 / n near 1.5, not 1, and |z| up to ~3 is not
 rare (docs/simulation.md 4.15).
@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from plectoneme.curves import PLATEAU_WINDOW_TURNS, _weighted_line, _weighted_mean
+from plectoneme.curves import PLATEAU_WINDOW_TURNS, _ols_line, _plain_mean
 from plectoneme.simulation.sweep import clean_json, sweep_summary
 
 QUANT = (("extension_nm", "extension_sem_nm", "extension (nm)"),
@@ -63,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="also the post-buckling slope and plateau torque of both ladders over "
                          "the window buckling + 1 to + 6 turns of this summary's buckling turns "
                          "(for a replica of post-buckling points only, whose own buckling is "
-                         "not on its turns), by the summaries' own weighted fits")
+                         "not on its turns), by the summaries' own (unweighted) fits")
     a = ap.parse_args(argv)
     rep = read(Path(a.replica) / "results.csv")
     ref = read(Path(a.reference))
@@ -115,9 +115,9 @@ def main(argv: list[str] | None = None) -> int:
             raise SystemExit(f"fewer than 3 common turns in the window {lo:g}-{hi:g}")
         for name, src in (("reference", ref), ("replica", rep)):
             x = np.array(win)
-            sl = _weighted_line(x, np.array([src[t]["extension_nm"] for t in win]),
+            sl = _ols_line(x, np.array([src[t]["extension_nm"] for t in win]),
                                 np.array([src[t]["extension_sem_nm"] for t in win]))
-            pl = _weighted_mean(np.array([src[t]["torque_pNnm"] for t in win]),
+            pl = _plain_mean(np.array([src[t]["torque_pNnm"] for t in win]),
                                 np.array([src[t]["torque_sem_pNnm"] for t in win]))
             summ[name].update({"window_turns": [lo, hi], "window_points": len(win),
                                "post_buckling_slope_nm_per_turn": sl[0],

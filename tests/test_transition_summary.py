@@ -36,7 +36,7 @@ def test_recovers_constructed_quantities():
     assert s["torque_overshoot_pNnm"] == pytest.approx(3.0 * 6.75)
 
 
-def test_errors_propagate_and_scale():
+def test_errors_propagate():
     t = np.arange(0.0, 20.01, 0.5)
     p, eu, eb, ext, tor = _synthetic(t, width=1.0)
     ones = np.ones_like(t)
@@ -45,8 +45,44 @@ def test_errors_propagate_and_scale():
                            extension_buckled_err_nm=ones, extension_unbuckled_err_nm=ones)
     assert s["buckling_turns_err"] > 0
     assert s["jump_nm_err"] == pytest.approx(math.sqrt(2) * math.hypot(0.5, 0.5), rel=0.5)
-    assert s["post_buckling_slope_nm_per_turn_err"] > 0
-    assert s["plateau_torque_pNnm_err"] == pytest.approx(0.1 / math.sqrt(11))
+    # window 8..13 on a 0.5-turn grid: 11 points; equal errors s give the textbook
+    # s / sqrt(sum (x - mean x)^2) of a straight line's slope and s / sqrt(n) of a mean
+    x = t[(t >= s["buckling_turns"] + 1 - 1e-9) & (t <= s["buckling_turns"] + 6 + 1e-9)]
+    assert x.size == 11
+    assert s["post_buckling_slope_nm_per_turn_err"] == pytest.approx(
+        2.0 / math.sqrt(((x - x.mean()) ** 2).sum()), rel=1e-12)
+    assert s["plateau_torque_pNnm_err"] == pytest.approx(0.1 / math.sqrt(11), rel=1e-12)
+
+
+def test_slope_and_plateau_are_the_curves_not_the_sampling():
+    """On a curved post-buckling curve the slope and plateau do not depend on the points'
+    errors: a simulation whose points ran for different lengths (errors differing by 4x)
+    reports what an exact curve on the same turns does (finding 20 of
+    docs/domains-history.md: a 1 / err^2-weighted line moved the 0.5 pN, 750 nm slope from
+    -49.9 to -52.8 nm/turn), and the errors are the points' propagated, not inflated by
+    the curvature."""
+    t = np.arange(0.0, 16.01, 0.5)
+    p, eu, eb, ext, tor = _synthetic(t)
+    ext = ext + np.where(t > 8.0, 1.5 * (t - 8.0) ** 2, 0.0)   # the slope flattens
+    tor = tor + np.where(t > 8.0, 0.05 * (t - 8.0) ** 2, 0.0)  # the torque rises
+    exact = transition_summary(t, ext, tor, p, eb, eu)
+    rng = np.random.default_rng(5)
+    ee = np.where(t < 10.0, 1.0, 4.0) * rng.uniform(0.8, 1.2, t.size)
+    te = 0.05 * ee
+    s = transition_summary(t, ext, tor, p, eb, eu, extension_err_nm=ee, torque_err_pNnm=te)
+    for q in ("post_buckling_slope_nm_per_turn", "plateau_torque_pNnm"):
+        assert s[q] == pytest.approx(exact[q], rel=1e-12)
+    sel = (t >= exact["buckling_turns"] + 1 - 1e-9) & (t <= exact["buckling_turns"] + 6 + 1e-9)
+    x = t[sel]
+    c = (x - x.mean()) / ((x - x.mean()) ** 2).sum()
+    assert s["post_buckling_slope_nm_per_turn_err"] == pytest.approx(
+        math.sqrt((c**2 * ee[sel] ** 2).sum()), rel=1e-12)
+    assert s["plateau_torque_pNnm_err"] == pytest.approx(
+        math.sqrt((te[sel] ** 2).sum()) / sel.sum(), rel=1e-12)
+    # the weighted line the summary used before would have moved with the errors
+    w = 1.0 / ee[sel] ** 2
+    weighted = np.polyfit(x, ext[sel], 1, w=np.sqrt(w))[0]
+    assert abs(weighted - exact["post_buckling_slope_nm_per_turn"]) > 0.5
 
 
 def test_not_determined_on_a_short_grid():

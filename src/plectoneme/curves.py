@@ -154,41 +154,35 @@ def _state_value_at(t: np.ndarray, y: np.ndarray, yerr: np.ndarray, x: float,
     return float(val), float(err)
 
 
-def _weighted_line(x: np.ndarray, y: np.ndarray, s: np.ndarray) -> tuple[float, float]:
-    """Slope and its error of a weighted straight line (errors s; s = 0 means exact data).
+def _ols_line(x: np.ndarray, y: np.ndarray, s: np.ndarray) -> tuple[float, float]:
+    """Slope of the ordinary (unweighted) least-squares line, and its error from the points'.
 
-    The error is the formal one, scaled by sqrt(chi^2/dof) when that exceeds 1.
+    The slope is sum_i c_i y_i with c_i = (x_i - mean x) / sum_j (x_j - mean x)^2: the same
+    linear functional of the curve for a model (s = 0: exact) and for the simulation.  Its
+    error is sqrt(sum_i c_i^2 s_i^2) (independent points); NaN if an s_i is NaN.
+
+    Not weighted by 1 / s^2, and the error not scaled by the line's chi^2: with four
+    chains per point the s_i are sample errors with 3 degrees of freedom (1 / s^2 has no
+    finite variance), and on a curved post-buckling curve a weighted line's slope is a
+    property of the sampling (which points ran longer) rather than of the curve, and the
+    scatter about the line is curvature, not noise (docs/domains-history.md, finding 20).
     """
-    unknown = bool(np.any(np.isnan(s)))
-    if not unknown and np.all(s > 0):
-        w = 1.0 / s**2
-    else:
-        w = np.ones_like(x)
-    sw, sx, sy = w.sum(), (w * x).sum(), (w * y).sum()
-    sxx, sxy = (w * x * x).sum(), (w * x * y).sum()
-    d = sw * sxx - sx * sx
-    slope = (sw * sxy - sx * sy) / d
-    if unknown:  # some error unknown (NaN): unweighted, and its error unknown too
-        return float(slope), math.nan
-    if not np.all(s > 0):
-        return float(slope), 0.0
-    icpt = (sy - slope * sx) / sw
-    chi2 = float((w * (y - icpt - slope * x) ** 2).sum())
-    dof = max(x.size - 2, 1)
-    err = math.sqrt(sw / d) * math.sqrt(max(1.0, chi2 / dof))
-    return float(slope), float(err)
+    xm = float(np.mean(x))
+    dx = x - xm
+    c = dx / float((dx * dx).sum())
+    slope = float((c * y).sum())
+    if np.any(np.isnan(s)):
+        return slope, math.nan
+    return slope, math.sqrt(float((c * c * s * s).sum()))
 
 
-def _weighted_mean(y: np.ndarray, s: np.ndarray) -> tuple[float, float]:
-    if np.any(np.isnan(s)):  # some error unknown: the plain mean, its error unknown
-        return float(np.mean(y)), math.nan
-    if np.all(s > 0):
-        w = 1.0 / s**2
-        m = float((w * y).sum() / w.sum())
-        chi2 = float((w * (y - m) ** 2).sum())
-        err = math.sqrt(1.0 / w.sum()) * math.sqrt(max(1.0, chi2 / max(y.size - 1, 1)))
-        return m, err
-    return float(np.mean(y)), 0.0
+def _plain_mean(y: np.ndarray, s: np.ndarray) -> tuple[float, float]:
+    """Mean of y and its error sqrt(sum s_i^2) / n (NaN if an s_i is NaN); unweighted and
+    unscaled for the reasons _ols_line gives (the torque rises along the window)."""
+    m = float(np.mean(y))
+    if np.any(np.isnan(s)):
+        return m, math.nan
+    return m, math.sqrt(float((s * s).sum())) / y.size
 
 
 def transition_summary(
@@ -206,10 +200,12 @@ def transition_summary(
     * ``jump_nm``: mean extension of the unbuckled state minus that of the buckled state
       at ``buckling_turns``, each linear through its two grid points nearest to it
       (points where the state is absent are skipped).
-    * ``post_buckling_slope_nm_per_turn``: weighted straight line of extension vs turns,
-      and ``plateau_torque_pNnm``: weighted mean torque, over the points with
-      buckling_turns + 1 <= turns <= buckling_turns + 6; NaN with fewer than 3 points.
-      Errors are scaled by sqrt(chi^2/dof) when that exceeds 1.
+    * ``post_buckling_slope_nm_per_turn``: ordinary (unweighted) least-squares line of
+      extension vs turns, and ``plateau_torque_pNnm``: plain mean torque, over the points
+      with buckling_turns + 1 <= turns <= buckling_turns + 6; NaN with fewer than 3
+      points.  Their errors are the points' errors propagated (independent points).
+      Until 2026-12-24 (fifth session) both were weighted by 1 / err^2 with the errors
+      scaled by sqrt(chi^2/dof): see ``_ols_line`` for why not.
     * ``ext0_nm``: the extension at turns = 0 (NaN if 0 is not on the grid).
     * ``torque_overshoot_pNnm``: the largest mean torque at turns <= buckling_turns + 6
       (the whole grid if buckling is not determined).
@@ -253,8 +249,8 @@ def transition_summary(
         lo, hi = tb + PLATEAU_WINDOW_TURNS[0], tb + PLATEAU_WINDOW_TURNS[1]
         sel = (t >= lo - 1e-9) & (t <= hi + 1e-9) & np.isfinite(ext) & np.isfinite(tor)
         if sel.sum() >= 3:
-            slope = _weighted_line(t[sel], ext[sel], ee[sel])
-            plateau = _weighted_mean(tor[sel], te[sel])
+            slope = _ols_line(t[sel], ext[sel], ee[sel])
+            plateau = _plain_mean(tor[sel], te[sel])
             out["post_buckling_slope_nm_per_turn"] = slope[0]
             out["post_buckling_slope_nm_per_turn_err"] = slope[1]
             out["plateau_torque_pNnm"], out["plateau_torque_pNnm_err"] = plateau
