@@ -161,3 +161,11 @@ plectoneme simulate --force 0.5 --length 1500 --turns 5.5 5.75 6 6.25 6.5 6.75 7
 # ladder (unbuckled, plateau) and then a longer transition ladder, one after the other
 plectoneme simulate --force 0.75 --length 1500 --turns 0 2 4 6 9.5 10 10.5 11 12 13 14 15 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F0.75_L1500 > $RUNS/F0.75_L1500.log 2>&1
 plectoneme simulate --force 0.75 --length 1500 --turns 7 7.25 7.5 7.75 8 8.25 8.5 8.75 9 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.75_L1500_transition > $RUNS/F0.75_L1500_transition.log 2>&1
+# F0.4_L1500 (fifth session of 2026-12-24, after F0.75_L1500, both cores): a blind test of the
+# default at 0.4 pN and twice the length, where the 750-nm slope, plateau and overshoot miss
+# by 5.0-5.4% (predictions in docs/predictions/F0.4_L1500.json, committed before the start);
+# the main ladder (unbuckled, plateau) and then a transition ladder, one after the other.
+# (A replica of F0.75_L1500_transition, seed 2028, was started and stopped after 3 minutes
+# to give the cores to this condition; nothing of it was kept.)
+plectoneme simulate --force 0.4 --length 1500 --turns 0 2 4 8 9 10 11 12 13 --steps 4000000 --equilibrate 1000000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F0.4_L1500 > $RUNS/F0.4_L1500.log 2>&1
+plectoneme simulate --force 0.4 --length 1500 --turns 5 5.25 5.5 5.75 6 6.25 6.5 6.75 7 7.5 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.4_L1500_transition > $RUNS/F0.4_L1500_transition.log 2>&1
