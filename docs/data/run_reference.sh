@@ -168,4 +168,6 @@ plectoneme simulate --force 0.75 --length 1500 --turns 7 7.25 7.5 7.75 8 8.25 8.
 # (A replica of F0.75_L1500_transition, seed 2028, was started and stopped after 3 minutes
 # to give the cores to this condition; nothing of it was kept.)
 plectoneme simulate --force 0.4 --length 1500 --turns 0 2 4 8 9 10 11 12 13 --steps 4000000 --equilibrate 1000000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F0.4_L1500 > $RUNS/F0.4_L1500.log 2>&1
-plectoneme simulate --force 0.4 --length 1500 --turns 5 5.25 5.5 5.75 6 6.25 6.5 6.75 7 7.5 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.4_L1500_transition > $RUNS/F0.4_L1500_transition.log 2>&1
+# (the transition ladder planned here, 10 points at 5-7.5 turns with 5e6 + 1e6 moves, was
+# replaced before it started by this shorter one, so that it would finish within the session)
+plectoneme simulate --force 0.4 --length 1500 --turns 5.5 5.75 6 6.25 6.5 6.75 7 --steps 4000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.4_L1500_transition > $RUNS/F0.4_L1500_transition.log 2>&1
