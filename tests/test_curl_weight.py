@@ -3,21 +3,15 @@ fixed force and torque, and its Gaussian weight (docs/domains-history.md, findin
 
 from __future__ import annotations
 
-import importlib.util
 import math
-from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
+from _load import load_script
 
 
 @pytest.fixture(scope="module")
 def cw():
-    spec = importlib.util.spec_from_file_location("curl_weight", ROOT / "scripts" / "curl_weight.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("curl_weight")
 
 
 _LOOPS: list = []

@@ -3,23 +3,17 @@ finding 17)."""
 
 from __future__ import annotations
 
-import importlib.util
 import math
-from pathlib import Path
 
 import _shapes
 import numpy as np
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
+from _load import load_script
 
 
 @pytest.fixture(scope="module")
 def lp():
-    spec = importlib.util.spec_from_file_location("loop_profile", ROOT / "scripts" / "loop_profile.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("loop_profile")
 
 
 def hairpin(b: float = 3.0, tail: int = 60, arm: int = 30) -> tuple[np.ndarray, int, float]:

@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import itertools
 import json
 import math
@@ -11,18 +10,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _load import load_script
 
-ROOT = Path(__file__).resolve().parents[1]
 L, KT = 750.0, 431.0
 
 
 @pytest.fixture(scope="module")
 def drift():
-    spec = importlib.util.spec_from_file_location("plateau_drift",
-                                                  ROOT / "scripts" / "plateau_drift.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("plateau_drift")
 
 
 def _checkpoint(path: Path, wr: np.ndarray, turns, every=10, equilibrate=100, ensemble="turns"):

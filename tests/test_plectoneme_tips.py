@@ -3,24 +3,17 @@ finding 19)."""
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import _shapes
 import numpy as np
 import pytest
+from _load import load_script
 
-ROOT = Path(__file__).resolve().parents[1]
 B = 3.0
 
 
 @pytest.fixture(scope="module")
 def tips():
-    spec = importlib.util.spec_from_file_location("plectoneme_tips",
-                                                  ROOT / "scripts" / "plectoneme_tips.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("plectoneme_tips")
 
 
 def _chain(n_hairpins: int, arm: int = 40, tail: int = 40) -> np.ndarray:

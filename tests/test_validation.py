@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from _load import ROOT as ROOT_DIR
+from _load import load_file, load_script
 
 from plectoneme import validation as V
 from plectoneme.curves import TRANSITION_QUANTITIES, transition_summary
@@ -125,19 +127,11 @@ def test_simulation_segment_is_the_simulators_default():
     # the domains model is compared with the reference sweeps as the simulated chain: its
     # segment must be the one `plectoneme simulate` uses by default (docs/data/run_reference.sh
     # passes no --segment-length), and the calibration script uses the same
-    import importlib.util
-    from pathlib import Path
-
     from plectoneme.cli.simulate import SEGMENT
 
-    ROOT = Path(__file__).resolve().parents[1]
-
     assert V.SIMULATION_SEGMENT_NM == SEGMENT.default
-    assert "--segment-length" not in (ROOT / "docs" / "data" / "run_reference.sh").read_text()
-    spec = importlib.util.spec_from_file_location("cal", ROOT / "scripts" / "calibrate_domains.py")
-    assert spec is not None and spec.loader is not None
-    cal = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(cal)
+    assert "--segment-length" not in (ROOT_DIR / "docs" / "data" / "run_reference.sh").read_text()
+    cal = load_script("calibrate_domains")
     import inspect
 
     seg = inspect.signature(cal.calibrate).parameters["segment_length"].default
@@ -146,15 +140,7 @@ def test_simulation_segment_is_the_simulators_default():
 
 def _collect_module():
     """docs/data/collect.py, imported from its file (it is a script, not a module)."""
-    import importlib.util
-    from pathlib import Path
-
-    root = Path(__file__).resolve().parents[1]
-    spec = importlib.util.spec_from_file_location("collect", root / "docs" / "data" / "collect.py")
-    assert spec is not None and spec.loader is not None
-    col = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(col)
-    return col
+    return load_file(ROOT_DIR / "docs" / "data" / "collect.py")
 
 
 def test_collect_merges_ladders_in_their_order(tmp_path):
@@ -253,15 +239,7 @@ def test_figure_validation_without_data_says_so(tmp_path):
 
 
 def _script(name: str):
-    import importlib.util
-    from pathlib import Path
-
-    root = Path(__file__).resolve().parents[1]
-    spec = importlib.util.spec_from_file_location(name, root / "scripts" / f"{name}.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script(name)
 
 
 def test_replica_spread_error_is_the_ladders_scatter():
