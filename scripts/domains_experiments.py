@@ -14,6 +14,7 @@
     PYTHONPATH=src python scripts/domains_experiments.py measure POWER
     PYTHONPATH=src python scripts/domains_experiments.py fitp [DATA_DIR]
     PYTHONPATH=src python scripts/domains_experiments.py needed [DATA_DIR] [--no-neck] [--instanton M]
+    PYTHONPATH=src python scripts/domains_experiments.py curlshare S [DATA_DIR]
     PYTHONPATH=src python scripts/domains_experiments.py wall 100 lnlp 2   (several at once)
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
@@ -85,6 +86,12 @@ DATA_DIR, the loop_free_energy at which the default model buckles (P(buckled) = 
 where the simulation does, i.e. the domain free energy that condition asks for, and the
 jump and overshoot there (``--no-neck``: for the model before eq. D4, with its own
 constants 0.580, -1.54 kT).
+
+``curlshare`` sets the share of the Coyne loop's Gaussian weight that is the curl's state
+(eq. D7', ``domains.CURL_SHARE``: 1/2 in the model since the sixth session of 2026-12-24,
+1 before it, 0 for no curl state), recalibrates the two constants as above and prints the
+validation table of every condition in DATA_DIR (default docs/data) with its misses
+(docs/domains-history.md, finding 22).
 
 ``family`` is not a recalibration: it prints the Coyne family (Purohit eqs. 8, 25; z2 = z3
 = 1, z1 = 2 m'^2 - 1) as a path from the straight chain (m' = 1) to the end loop at the
@@ -554,6 +561,23 @@ def main(argv: list[str]) -> int:
         res = validate(data, domains_params={"confinement": r["confinement"],
                                              "loop_free_energy": r["loop_free_energy"]},
                        models=[("domains", "domains", {"neck": False})])
+        print(markdown_table(res))
+        print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
+        return 0
+    if argv and argv[0] == "curlshare" and len(argv) in (2, 3):
+        from plectoneme.validation import count_misses, markdown_table, validate
+
+        D.CURL_SHARE = float(argv[1])
+        D._prepared.cache_clear()
+        data = Path(argv[2]) if len(argv) > 2 else DOCS_DATA
+        r = C.calibrate(C.read_table(data / "F2_L750_points.csv"))
+        print(f"curlshare {argv[1]}: confinement {r['confinement']:.4f}, loop_free_energy "
+              f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            res = validate(data, domains_params={"confinement": r["confinement"],
+                                                 "loop_free_energy": r["loop_free_energy_kT"]},
+                           models=[("domains", "domains", {})])
         print(markdown_table(res))
         print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
         return 0

@@ -194,3 +194,59 @@ def test_command_line_end_loop(tmp_path):
     bad = subprocess.run(run + ["--model", "marko2007", "--end-loop", "instanton"],
                          capture_output=True, text=True, check=False)
     assert bad.returncode != 0 and "--end-loop applies to domains only" in bad.stderr
+
+
+def _fixed_lk_curvature(F: float, L: float, m: float, Kb: float = 205.0, Kt: float = 431.0,
+                        h: float = 1e-3) -> float:
+    """d^2/dm'^2 at m' = m of the fixed-dLk energy along the Coyne family (Purohit eq. 25):
+    U(m') + 2 pi^2 (Kt/L) (dLk - Wr(m'))^2, U = eps0 + 2 pi tau_m' Wr the loop's bending
+    and force energy, dLk such that the loop m is stationary (its torque is the twist's)."""
+    q = math.sqrt(Kb * F)
+
+    def U(mp: float) -> float:
+        tau = 2.0 * mp * q
+        lp = D.coyne_loop(np.array([tau]), F, Kb)
+        return float(lp["energy"][0] + 2.0 * math.pi * tau * lp["writhe"][0])
+
+    def wr(mp: float) -> float:
+        return 2.0 / math.pi * math.acos(mp)
+
+    dlk = wr(m) + 2.0 * m * q * L / (2.0 * math.pi * Kt)   # Tw = tau L / (2 pi Kt)
+
+    def E(mp: float) -> float:
+        return U(mp) + 2.0 * math.pi ** 2 * Kt / L * (dlk - wr(mp)) ** 2
+
+    assert abs(E(m + h) - E(m - h)) / (2 * h) < 1e-4 * abs(U(m))  # stationary at m
+    return (E(m + h) - 2.0 * E(m) + E(m - h)) / h ** 2
+
+
+@pytest.mark.parametrize("F", [0.4, 2.0, 5.0])
+def test_the_curl_is_a_saddle_at_fixed_linking_number(F):
+    # eq. (D7'), finding 22: along the Coyne family the end loop is the top of the path at
+    # fixed dLk unless L < L_c = pi Kt |dWr/dm| / sqrt(Kb F); at the model's smallest length
+    # (12 lambda) and the default moduli it is a saddle, so its state is half its Gaussian
+    Kb, Kt = 205.0, 431.0
+    lam = math.sqrt(Kb / F)
+    for m in (0.4, 0.5, 0.56):
+        lc = math.pi * Kt * (2.0 / math.pi) / math.sqrt(1.0 - m * m) / math.sqrt(Kb * F)
+        assert lc < D.MIN_LENGTH_LAMBDAS * lam
+        assert _fixed_lk_curvature(F, D.MIN_LENGTH_LAMBDAS * lam, m) < 0.0
+        assert _fixed_lk_curvature(F, 1.05 * lc, m) < 0.0 < _fixed_lk_curvature(F, 0.95 * lc, m)
+
+
+def test_curl_state_is_half_the_chains_gaussian_weight(monkeypatch):
+    # eq. (D7'): the node Lp = 0 of n = 1 holds the domains' first half cell and the curl;
+    # the curl's part is CURL_SHARE = 1/2 of the chain's Gaussian weight Lfree w
+    p = D.DomainParams(0.75, 750.0, 205.0, 431.0, T300, 4.0, 0.57, 0.43, 54.0, "exact",
+                       "fluctuating", 3.0, False, "instanton")
+    lam = math.sqrt(205.0 / 0.75)
+    assert D.CURL_SHARE == 0.5
+
+    def node(share: float) -> float:
+        monkeypatch.setattr(D, "CURL_SHARE", share)
+        n, Lp, lnw, *_ = D._states(p, lam)
+        return float(np.exp(lnw[(n == 1) & (Lp == 0)][0]))
+
+    half, full, none = node(0.5), node(1.0), node(1e-300)
+    assert half - none == pytest.approx(0.5 * (full - none), rel=1e-12)
+    assert half - none > 0.5 * none   # the curl is a sizeable part of the node

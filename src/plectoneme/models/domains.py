@@ -38,7 +38,8 @@ Ingredients (docs/models.md, section "domains", has sources and equation numbers
   (2/pi) arccos m; extension deficit 4 lambda sqrt(1 - m^2).  By default (end_loop
   "instanton", eq. D7) the loop weighs its Gaussian weight on the chain about that
   solution, w = exp(Q(F, m) - eps0/kT) per nm (``plectoneme.loop_weight``'s table), a curl
-  being the discrete state of weight Lfree w and a domain that times exp(-loop_free_energy)
+  being the discrete state of weight Lfree w / 2 (eq. D7': at fixed dLk the curl is a
+  saddle, whose state is half its Gaussian) and a domain Lfree w times exp(-loop_free_energy)
   (the junction to the superhelix) per Lp / lambda.  With end_loop "scaling" (the default
   until the fourth session of 2026-12-24): the loop length 2 s1 (eq. 18 cut) taken out of
   the fluctuating part (the Section-4 three-region correction, eqs. 33-34), a measure
@@ -213,8 +214,19 @@ END_LOOPS = ("scaling", "instanton")
 #: the constants of end_loop "instanton" (with neck False, and with neck True), calibrated
 #: once on the simulation at 2 pN, 750 nm like the defaults (docs/models.md, "The end loop
 #: from the chain"); they are that option's defaults
-INSTANTON_CONSTANTS = {False: {"confinement": 0.570, "loop_free_energy": 0.43},
-                       True: {"confinement": 0.553, "loop_free_energy": -2.48}}
+INSTANTON_CONSTANTS = {False: {"confinement": 0.571, "loop_free_energy": 0.44},
+                       True: {"confinement": 0.554, "loop_free_energy": -2.47}}
+#: eq. (D7'): the share of the Coyne loop's Gaussian weight (plectoneme.loop_weight, taken
+#: with the modulus of its one negative mode) that is the curl's own state: 1/2, the
+#: steepest-descent weight of a saddle of index one (Langer, Ann. Phys. 41, 108 (1967);
+#: Callan & Coleman, Phys. Rev. D 16, 1762 (1977)).  At fixed dLk the curl is the top of the
+#: path from the straight chain to a domain (the Coyne family, finding 5; the twist's
+#: restoring term is 15 times too weak to make it a well at 750 nm), and the path through
+#: it along the unstable mode comes from the straight chain's side only: the other side is
+#: the domains' Lp integral, which starts at the curl.  A number of the derivation, not a
+#: constant: not calibrated (docs/domains-history.md, finding 22; 1 until the sixth session
+#: of 2026-12-24)
+CURL_SHARE = 0.5
 #: the default model's constants (end_loop "instanton" without the neck, from the fourth
 #: session of 2026-12-24 on; "scaling" with the neck, SCALING_*, before it)
 DEFAULT_CONFINEMENT = INSTANTON_CONSTANTS[False]["confinement"]
@@ -929,8 +941,8 @@ def lp_grid(L: float, h_max: float = math.inf
 
 
 def _ln_curl(lfree: np.ndarray, lam: float, p: DomainParams) -> np.ndarray:
-    """ln W of the curl of eq. (D7): ln Lfree - ln lambda + loop_free_energy."""
-    return np.log(lfree) - math.log(lam) + p.loop_free_energy
+    """ln W of the curl of eq. (D7'): ln Lfree - ln lambda + loop_free_energy + ln CURL_SHARE."""
+    return np.log(lfree) - math.log(lam) + p.loop_free_energy + math.log(CURL_SHARE)
 
 
 def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.ndarray, ...]:
@@ -1142,8 +1154,10 @@ def _solve_points(p: DomainParams, T: Mapping[str, Any], st: tuple[np.ndarray, .
                   + (3.0 * f2 - 2.0 * frac) * mb) / dtau
         # the Legendre transform (D2) needs dLk/dtau > 0 across the cell: where the guard
         # in solve() flattened Lk (a state whose loops' writhe falls with the torque faster
-        # than its twist grows: many curls at low force) the state is unstable at fixed dLk
-        # and is left out. Floored at 1e-12 instead, (kT/2) ln(dLk/dtau) gave such a state a
+        # than its twist grows: many curls at low force) its steepest descent in tau has no
+        # saddle and the state is left out. (For curls that is where the twist makes the
+        # loops' unstable mode a well at fixed dLk, finding 22: the curls kept are saddles,
+        # the premise of CURL_SHARE.) Floored at 1e-12 instead, (kT/2) ln(dLk/dtau) gave such a state a
         # spurious weight (0.3 pN, 3 turns: one n = 2 state at P = 0.88 and a 200-nm dip in
         # the hat curve).
         pos = d1 > 1e-12
