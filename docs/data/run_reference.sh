@@ -171,10 +171,13 @@ plectoneme simulate --force 0.4 --length 1500 --turns 0 2 4 8 9 10 11 12 13 --st
 # (the transition ladder planned here, 10 points at 5-7.5 turns with 5e6 + 1e6 moves, was
 # replaced before it started by this shorter one, so that it would finish within the session)
 plectoneme simulate --force 0.4 --length 1500 --turns 5.5 5.75 6 6.25 6.5 6.75 7 --steps 4000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.4_L1500_transition > $RUNS/F0.4_L1500_transition.log 2>&1
-# F0.6_L1050 (sixth session of 2026-12-24, from 14:57 UTC, both cores): a blind test of the
+# F0.6_L1050 (sixth session of 2026-12-24, from 14:56 UTC, both cores): a blind test of the
 # default with the curls of eq. D7' (finding 22) at a force and a length no condition had
 # (predictions in docs/predictions/F0.6_L1050.json, committed before the start; 1000 nm,
 # planned first, is not a whole number of 3-nm segments); the
 # transition ladder first, then the main ladder (unbuckled, plateau), one after the other
 plectoneme simulate --force 0.6 --length 1050 --turns 4.75 5 5.25 5.5 5.75 6 6.25 6.5 6.75 --steps 4000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F0.6_L1050_transition > $RUNS/F0.6_L1050_transition.log 2>&1
 plectoneme simulate --force 0.6 --length 1050 --turns 0 2 3.5 7 8 9 10 11 12 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F0.6_L1050 > $RUNS/F0.6_L1050.log 2>&1
+# the same session, after F0.6_L1050, both cores: a replica of the 0.75 pN, 1500-nm
+# transition ladder (seed 2028; not merged; scripts/replica_check.py)
+plectoneme simulate --force 0.75 --length 1500 --turns 7 7.25 7.5 7.75 8 8.25 8.5 8.75 9 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2028 --workers 2 --no-progress --out $RUNS/F0.75_L1500_transition_replica > $RUNS/F0.75_L1500_transition_replica.log 2>&1
