@@ -942,7 +942,8 @@ def lp_grid(L: float, h_max: float = math.inf
 
 def _ln_curl(lfree: np.ndarray, lam: float, p: DomainParams) -> np.ndarray:
     """ln W of the curl of eq. (D7'): ln Lfree - ln lambda + loop_free_energy + ln CURL_SHARE."""
-    return np.log(lfree) - math.log(lam) + p.loop_free_energy + math.log(CURL_SHARE)
+    share = math.log(CURL_SHARE) if CURL_SHARE > 0 else -math.inf  # 0: no curl state
+    return np.log(lfree) - math.log(lam) + p.loop_free_energy + share
 
 
 def _states(p: DomainParams, lam: float, h_max: float = math.inf) -> tuple[np.ndarray, ...]:
