@@ -184,3 +184,6 @@ plectoneme simulate --force 0.75 --length 1500 --turns 7 7.25 7.5 7.75 8 8.25 8.
 # the same session, after that replica, both cores: a replica of the 0.6 pN, 1050-nm
 # transition ladder (seed 2028; not merged)
 plectoneme simulate --force 0.6 --length 1050 --turns 4.75 5 5.25 5.5 5.75 6 6.25 6.5 6.75 --steps 4000000 --equilibrate 1000000 --chains 4 --seed 2028 --workers 2 --no-progress --out $RUNS/F0.6_L1050_transition_replica > $RUNS/F0.6_L1050_transition_replica.log 2>&1
+# the same session, 16:52 UTC on, both cores: a replica of the 0.4 pN, 1500-nm transition
+# ladder (seed 2028; not merged)
+plectoneme simulate --force 0.4 --length 1500 --turns 5.5 5.75 6 6.25 6.5 6.75 7 --steps 4000000 --equilibrate 1000000 --chains 4 --seed 2028 --workers 2 --no-progress --out $RUNS/F0.4_L1500_transition_replica > $RUNS/F0.4_L1500_transition_replica.log 2>&1
