@@ -19,9 +19,16 @@ average is recorded.
   in a new process: wall time of the whole process (interpreter start included, median of
   5) and the time inside it from before the imports to the result;
 * import: ``import plectoneme.models`` alone, inside the fresh process;
+* bytecode: the fresh processes run with plectoneme's bytecode cached (``__pycache__``), as
+  after any first run of an installed package (pip compiles a wheel's at install): one
+  untimed process writes it first, also where the environment sets
+  PYTHONDONTWRITEBYTECODE (this sandbox does; without the cache every process compiles
+  plectoneme's sources again, about 60 ms, and the fresh process took 0.35 s instead of
+  0.27 s, bench_domains_2026-12-24f.json against _2026-12-24g.json);
 * fit: two-parameter fit (bend_modulus, twist_modulus) with plectoneme.fitting to
   synthetic domains data at 1, 2, 3 pN (21 turns each from 0 to 15, 2 nm noise), from a start 10% off:
-  the first fit in the process (lmfit imported on first use) and the same fit again;
+  the first fit in the process (scipy.optimize imported on first use; lmfit, ~1 s more,
+  only for confidence intervals and posteriors since 2026-12-24g) and the same fit again;
   with ``--runs``, also to the simulation's curves at the forces that exist there.
 """
 
@@ -75,6 +82,15 @@ def main(runs: str | None = None) -> dict:
     res["scaling_hat_curve_121_warm_new_ms"], _ = _timed(
         lambda k: mi.curve(2.0, turns, {"length": 751.0 + k, "bend_modulus": 205.5 + 0.5 * k,
                                         "segment_length": 3.0}), 10)
+    # plectoneme's bytecode, written once (see the docstring)
+    env_write = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    subprocess.run([sys.executable, "-c", "import plectoneme.models, plectoneme.fitting"],
+                   check=True, env=env_write)
+    import importlib.util
+
+    import plectoneme.models.domains as _dm
+    res["bytecode_cached"] = os.path.exists(importlib.util.cache_from_source(_dm.__file__))
+    res["environment_dont_write_bytecode"] = bool(os.environ.get("PYTHONDONTWRITEBYTECODE"))
     code_i = ("import time; t=time.perf_counter(); import numpy as np; "
               "from plectoneme.models import get_model; "
               "get_model('domains', end_loop='scaling').curve(2.0, "
@@ -117,8 +133,8 @@ def main(runs: str | None = None) -> dict:
     res["fit_values"] = {k: float(v) for k, v in fit.values.items()
                          if k in ("bend_modulus", "twist_modulus")}
     res["fit_nfev"] = int(fit.nfev)
-    # the first fit in a process includes importing lmfit (and the scipy modules it pulls
-    # in); the same fit again is the cost of the fit itself
+    # the first fit in a process includes importing scipy.optimize (lmfit is not imported
+    # for a plain fit); the same fit again is the cost of the fit itself
     t, c = time.perf_counter(), time.process_time()
     fit_hat_curves(data, "domains", free=("bend_modulus", "twist_modulus"),
                    initial={"bend_modulus": 225.0, "twist_modulus": 390.0})

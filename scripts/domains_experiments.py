@@ -15,6 +15,7 @@
     PYTHONPATH=src python scripts/domains_experiments.py fitp [DATA_DIR]
     PYTHONPATH=src python scripts/domains_experiments.py needed [DATA_DIR] [--no-neck] [--instanton M]
     PYTHONPATH=src python scripts/domains_experiments.py curlshare S [DATA_DIR]
+    PYTHONPATH=src python scripts/domains_experiments.py fshift DELTA_PN [DATA_DIR]
     PYTHONPATH=src python scripts/domains_experiments.py wall 100 lnlp 2   (several at once)
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
@@ -572,6 +573,35 @@ def main(argv: list[str]) -> int:
         data = Path(argv[2]) if len(argv) > 2 else DOCS_DATA
         r = C.calibrate(C.read_table(data / "F2_L750_points.csv"))
         print(f"curlshare {argv[1]}: confinement {r['confinement']:.4f}, loop_free_energy "
+              f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            res = validate(data, domains_params={"confinement": r["confinement"],
+                                                 "loop_free_energy": r["loop_free_energy_kT"]},
+                           models=[("domains", "domains", {})])
+        print(markdown_table(res))
+        print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
+        return 0
+    if argv and argv[0] == "fshift" and len(argv) in (2, 3):
+        # the superhelix's free energy per length lowered by a constant DELTA_PN (pN) at
+        # every torque (its writhe, -(1/2pi) df_p/dtau, unchanged): a test of a term that
+        # favours the superhelix by the same amount per length at every force (the slow
+        # radial mode's -0.04 pN of finding 19), recalibrated, with the validation table
+        from plectoneme.validation import count_misses, markdown_table, validate
+
+        delta = float(argv[1])
+        plain = D.superhelix
+
+        def shifted(tau, Kb, kT, diameter, confinement):  # type: ignore[no-untyped-def]
+            f, w, r, al = plain(tau, Kb, kT, diameter, confinement)
+            return f - delta, w, r, al
+
+        D.superhelix = shifted
+        D._superhelix_nodes.cache_clear()
+        D._prepared.cache_clear()
+        data = Path(argv[2]) if len(argv) > 2 else DOCS_DATA
+        r = C.calibrate(C.read_table(data / "F2_L750_points.csv"))
+        print(f"fshift {argv[1]}: confinement {r['confinement']:.4f}, loop_free_energy "
               f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")

@@ -227,3 +227,66 @@ def test_covariance_from_jacobian():
     assert "rank-deficient" in note
     cov, note, _ = covariance_from_jacobian(np.array([[np.nan, 1.0], [1.0, 2.0]]))
     assert "not finite" in note
+
+
+# ---- the least squares run as lmfit runs it, without importing lmfit -------------------
+
+def _lmfit_run(data, model, free, max_nfev=None):
+    """The same problem through lmfit.Minimizer.least_squares (what fit_hat_curves ran until
+    2026-12-24g): its best values and its count of residual evaluations."""
+    import lmfit
+
+    from plectoneme import fitting as FT
+    from plectoneme.models import get_model
+
+    m = get_model(model)
+    specs = {s.name: s for s in m.specs + FT.OFFSET_SPECS}
+    values = {n: s.default for n, s in specs.items()}
+    err = data.extension_err_nm if data.extension_err_nm is not None else \
+        np.full(data.n_points, FT.DEFAULT_EXTENSION_ERR_NM)
+    prob = FT._Problem(data, m, list(free), values, err, None)
+    x0 = np.array([values[n] for n in free])
+    prob.penalty = max(FT.MIN_PENALTY, 10.0 * float(np.max(np.abs(prob.raw_x(x0)))))
+    params = lmfit.Parameters()
+    for n in free:
+        params.add(n, value=values[n], min=specs[n].lower, max=specs[n].upper)
+    mini = lmfit.Minimizer(prob.lmfit_residual, params, nan_policy="raise")
+    with np.errstate(all="ignore"):
+        out = mini.minimize(method="least_squares", max_nfev=max_nfev, jac="2-point",
+                            x_scale="jac")
+    return [float(out.params[n].value) for n in free], int(out.nfev), bool(out.success)
+
+
+@pytest.mark.parametrize("max_nfev", [None, 4])
+def test_fit_is_lmfits_least_squares(marko, max_nfev):
+    """fit_hat_curves calls scipy's least_squares itself, with lmfit's method, tolerances,
+    scaling and evaluation limit: the same best values (to the last bit), the same number
+    of evaluations and the same success, also when the limit stops the fit."""
+    free = ("bend_modulus", "twist_modulus")
+    want, nfev, ok = _lmfit_run(marko, "marko2007", free, max_nfev)
+    fit = fit_hat_curves(marko, "marko2007", free=free, max_nfev=max_nfev)
+    assert [fit.values[n] for n in free] == want
+    assert fit.nfev == nfev
+    assert fit.success == ok
+    assert ok == (max_nfev is None)
+
+
+def test_plain_fit_does_not_import_lmfit_or_scipy_stats():
+    """lmfit (~1 s to import) and scipy.stats (~0.5 s) are loaded only for confidence
+    intervals and posteriors, not for a plain fit (benchmarks/bench_domains.py: the first
+    fit of a process)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, numpy as np\n"
+            "from plectoneme.fitting import fit_hat_curves, simulate_hat_data\n"
+            "d = simulate_hat_data('marko2007', (1.0, 2.0), np.linspace(0, 10, 12), noise_nm=2.0, seed=1)\n"
+            "f = fit_hat_curves(d, 'marko2007')\n"
+            "assert f.success\n"
+            "print(sorted(m for m in ('lmfit', 'scipy.stats') if m in sys.modules))\n"
+            "f2 = fit_hat_curves(d, 'marko2007', ci=True)\n"
+            "print('lmfit' in sys.modules, bool(f2.confidence_intervals))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split("\n")
+    assert out[0] == "[]"
+    assert out[1] == "True True"

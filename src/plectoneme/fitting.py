@@ -1,11 +1,13 @@
 """Fitting measured hat curves (extension, optionally torque, vs added turns at fixed force).
 
-Built on lmfit (https://lmfit.github.io/lmfit-py/): the parameters are an
-:class:`lmfit.Parameters` with the bounds of each model's
-:class:`~plectoneme.models.ParamSpec`, the fit is :class:`lmfit.Minimizer` with scipy's
-``least_squares`` (trust-region reflective, forward-difference Jacobian), and the report
-follows lmfit's ``fit_report`` conventions.  Two things are kept from this project's own
-layer because lmfit does not do them:
+Built on scipy and lmfit (https://lmfit.github.io/lmfit-py/): the fit is scipy's
+``least_squares`` (trust-region reflective, forward-difference Jacobian) within the bounds
+of each model's :class:`~plectoneme.models.ParamSpec`, run exactly as
+:class:`lmfit.Minimizer` runs it (the same tolerances, scaling and evaluation limit; lmfit
+takes about 1 s to import, so it is loaded only for the profile-likelihood intervals and
+the posterior, which are lmfit's, from an :class:`lmfit.Parameters` of the best fit), and
+the report follows lmfit's ``fit_report`` conventions.  Two things are kept from this
+project's own layer because lmfit does not do them:
 
 * the finite *penalty* for points where the model has no solution (below), and
 * the rank-checked SVD covariance, :func:`covariance_from_jacobian` (a pure function),
@@ -388,7 +390,7 @@ class FitResult:
                         if self.torque_err is not None else "torque_err_pNnm column"))
         lines += [
             "[[Fit Statistics]]",
-            "    # fitting method   = least_squares (trf), lmfit",
+            "    # fitting method   = least_squares (trf), scipy",
             f"    # function evals   = {self.nfev}",
             f"    # data points      = {self.n_points}",
             f"    # variables        = {self.n_free}",
@@ -571,6 +573,82 @@ class _Problem:
         return self.penalised(self.raw(p))
 
 
+class _LeastSquaresOutcome:
+    """What fit_hat_curves reads of a least-squares run (the attributes lmfit's
+    MinimizerResult had for it): x, success, status, message, nfev, jac, active_mask,
+    aborted."""
+
+    def __init__(self, **kw: Any) -> None:
+        self.__dict__.update(kw)
+
+
+class _Abort(Exception):
+    pass
+
+
+def _least_squares(fun: Any, x0: np.ndarray, lb: np.ndarray, ub: np.ndarray,
+                   max_nfev: int | None) -> _LeastSquaresOutcome:
+    """scipy.optimize.least_squares as lmfit 1.x's Minimizer.least_squares runs it.
+
+    Trust-region reflective, '2-point' Jacobian, ftol = xtol = gtol = 1e-8, x_scale 'jac',
+    the bounds as given; every residual evaluation (the Jacobian's included) is counted,
+    and the run is aborted beyond max_nfev of them (default 2000 (k + 1), as lmfit), with
+    the last point tried as the result; nfev is lmfit's count.
+    """
+    from scipy.optimize import least_squares
+
+    limit = int(max_nfev) if max_nfev is not None else 2000 * (x0.size + 1)
+    count = [0]
+    last = [np.array(x0, dtype=float)]
+
+    def counted(xx: np.ndarray) -> np.ndarray:
+        count[0] += 1
+        last[0] = np.array(xx, dtype=float)
+        if count[0] > limit:
+            raise _Abort
+        return fun(xx)
+
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        try:
+            ret = least_squares(counted, x0, bounds=(lb, ub), jac="2-point", method="trf",
+                                ftol=1e-8, xtol=1e-8, gtol=1e-8, x_scale="jac",
+                                max_nfev=2 * limit)
+        except _Abort:
+            return _LeastSquaresOutcome(
+                x=last[0], success=False, status=None, aborted=True, nfev=limit,
+                message=f"Fit aborted: number of function evaluations > {limit}",
+                jac=None, active_mask=np.zeros(x0.size))
+    return _LeastSquaresOutcome(x=np.atleast_1d(ret.x), success=bool(ret.success),
+                                status=ret.status, message=str(ret.message), aborted=False,
+                                nfev=count[0], jac=ret.jac, active_mask=ret.active_mask)
+
+
+def _lmfit_best(result: FitResult) -> Any:
+    """The best fit as an lmfit MinimizerResult (parameters with bounds and our standard
+    errors, chi-square, degrees of freedom), for lmfit.conf_interval and emcee; built
+    once, on first use, so that a plain fit does not import lmfit."""
+    if result._lmfit_result is None:
+        import lmfit
+        from lmfit.minimizer import MinimizerResult
+
+        params = lmfit.Parameters()
+        for n in result.free:
+            par = result.parameters[n]
+            params.add(n, value=par.value, min=par.lower, max=par.upper, vary=True)
+            params[n].stderr = float(par.stderr) if result.errorbars else None
+        best = MinimizerResult()
+        best.params = params
+        best.var_names = list(result.free)
+        best.init_vals = [result.parameters[n].initial for n in result.free]
+        best.residual = np.asarray(result.residuals, dtype=float)
+        best._calculate_statistics()
+        best.errorbars = result.errorbars
+        best.success = result.success
+        result._lmfit_result = best
+    return result._lmfit_result
+
+
 #: the options of the domains model (get_model("domains", ...); one list, the registry's)
 DOMAINS_OPTIONS = MODEL_OPTIONS["domains"]
 
@@ -708,17 +786,11 @@ def fit_hat_curves(data: HatData, model: str = "marko2007",
                               f"values ({start}){why}; change the starting or fixed values")
     prob.penalty = max(MIN_PENALTY, 10.0 * float(np.max(np.abs(r0[ok0]))))
 
-    import lmfit
-
-    params = lmfit.Parameters()
-    for n in free_names:
-        params.add(n, value=values[n], min=specs[n].lower, max=specs[n].upper, vary=True)
-    mini = lmfit.Minimizer(prob.lmfit_residual, params, scale_covar=scale, nan_policy="raise")
-    with warnings.catch_warnings(), np.errstate(all="ignore"):
-        warnings.simplefilter("ignore")
-        out = mini.minimize(method="least_squares", max_nfev=max_nfev, jac="2-point",
-                            x_scale="jac")
-    x = np.array([float(out.params[n].value) for n in free_names])
+    # scipy's least_squares exactly as lmfit's Minimizer.least_squares calls it (the
+    # same method, tolerances, bounds and evaluation limit; lmfit itself, ~1 s to import,
+    # is loaded only for confidence intervals and posteriors: _lmfit_best)
+    out = _least_squares(lambda xx: prob.penalised(prob.raw_x(xx)), x0, lb, ub, max_nfev)
+    x = np.asarray(out.x, dtype=float)
     r_best = prob.raw_x(x)
     penalized = ~np.isfinite(r_best)
     n_pen = int(penalized.sum())
@@ -790,17 +862,13 @@ def fit_hat_curves(data: HatData, model: str = "marko2007",
         if n not in parameters:
             parameters[n] = FitParameter(n, float(values[n]), s.unit, s.lower, s.upper, False,
                                          float(values[n]), math.nan, s.description)
-    # keep lmfit's parameters in step with ours (used by conf_interval and emcee)
-    for i, n in enumerate(free_names):
-        out.params[n].stderr = float(stderr[i]) if errorbars else None
-    out.errorbars = errorbars
     result = FitResult(
         model=model, model_options=options, parameters=parameters, covariance=cov, chi2=chi2,
         reduced_chi2=redchi, aic=aic, bic=bic, n_points=n_res, n_free=k, success=success,
         message=msg, nfev=int(out.nfev), scale_covar=scale, errors_known=errors_known,
         use_torque=bool(use_torque), torque_err=torque_err if use_torque else None,
         n_penalized=n_pen, penalty=prob.penalty, errorbars=errorbars, at_bounds=at_bounds,
-        warnings=warn, residuals=r_fin, _model=m, _minimizer=(prob, scale), _lmfit_result=out)
+        warnings=warn, residuals=r_fin, _model=m, _minimizer=(prob, scale))
     if ci_sigmas:
         confidence_intervals(result, ci_sigmas)
     if emcee is not None:
@@ -812,7 +880,9 @@ def _quality_warnings(data: HatData, free: Sequence[str], x: np.ndarray, stderr:
                       cov: np.ndarray, cond: float, errorbars: bool, chi2: float, dof: int,
                       errors_known: bool, scale: bool) -> list[str]:
     """Sentences on a poorly determined fit (issue 12, item 4)."""
-    from scipy import stats
+    # the chi-square distribution's tails from scipy.special, which scipy.stats' chi2 calls
+    # (chdtrc, chdtr): the same numbers without importing scipy.stats (~0.5 s)
+    from scipy.special import chdtr, chdtrc
 
     out: list[str] = []
     if np.unique(data.turns).size == 1:
@@ -825,8 +895,8 @@ def _quality_warnings(data: HatData, free: Sequence[str], x: np.ndarray, stderr:
             out.append("force(s) " + ", ".join(f"{F:g}" for F in single) + " pN have every "
                        "point at one turns value")
     if errors_known and not scale and dof > 0:
-        p_hi = float(stats.chi2.sf(chi2, dof))
-        p_lo = float(stats.chi2.cdf(chi2, dof))
+        p_hi = float(chdtrc(dof, chi2))    # scipy.stats.chi2.sf(chi2, dof)
+        p_lo = float(chdtr(dof, chi2))     # scipy.stats.chi2.cdf(chi2, dof)
         if p_hi < CHI2_WARN_P:
             out.append(f"reduced chi-square {chi2 / dof:.3g} is far above 1 for {dof} degrees "
                        f"of freedom (p = {p_hi:.1e}): the model does not describe the data "
@@ -906,7 +976,7 @@ def confidence_intervals(result: FitResult, sigmas: Sequence[float] = DEFAULT_CI
     points; otherwise a warning is added and {} returned.
     """
     sig = _ci_sigmas(tuple(sigmas))
-    if result._minimizer is None or result._lmfit_result is None:
+    if result._minimizer is None:
         raise ParameterError("confidence_intervals needs a FitResult made by fit_hat_curves")
     if not result.errorbars or result.n_penalized:
         why = "no standard errors" if not result.errorbars else "penalised points"
@@ -917,7 +987,7 @@ def confidence_intervals(result: FitResult, sigmas: Sequence[float] = DEFAULT_CI
     from scipy import stats
 
     prob, scale = result._minimizer
-    best = result._lmfit_result
+    best = _lmfit_best(result)
     errors_known = not scale
 
     def chi2_test(best_fit: Any, new_fit: Any) -> float:
@@ -1043,7 +1113,7 @@ def sample_posterior(result: FitResult, steps: int = 1000, nwalkers: int | None 
                              "'plectoneme[bayes]'") from None
     import lmfit
 
-    if result._minimizer is None or result._lmfit_result is None:
+    if result._minimizer is None:
         raise ParameterError("sample_posterior needs a FitResult made by fit_hat_curves")
     k = result.n_free
     _check_emcee_args(steps, k, None)
@@ -1062,7 +1132,7 @@ def sample_posterior(result: FitResult, steps: int = 1000, nwalkers: int | None 
         raise ParameterError(f"emcee: walkers x steps = {nw * steps} model evaluations exceeds "
                              f"{MAX_EMCEE_EVALUATIONS}; use fewer steps or walkers")
     prob, scale = result._minimizer
-    best = result._lmfit_result
+    best = _lmfit_best(result)
     params = best.params.copy()
     is_weighted = not scale
     if not is_weighted:

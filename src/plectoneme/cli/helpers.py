@@ -460,9 +460,9 @@ END_LOOP_CHOICES: tuple[str, ...] = ("instanton", "scaling")
 def add_domains_options(p: argparse.ArgumentParser) -> None:
     """``--end-loop`` (default None: refused for other models when given)."""
     p.add_argument("--end-loop", dest="end_loop", choices=list(END_LOOP_CHOICES), default=None,
-                   help="domains only: the end loop's weight, 'instanton' (eq. D7: the "
+                   help="domains only: the end loop's weight, 'instanton' (eqs. D7, D7': the "
                         "chain's own Gaussian weight about the Coyne loop, without the neck "
-                        "term) or 'scaling' (the Coyne loop's Boltzmann factor with the "
+                        "term; a curl, a saddle, has half of it) or 'scaling' (the Coyne loop's Boltzmann factor with the "
                         "scaling measure and the neck term of eq. D4, the default before "
                         "2026-12-24), each with its own calibrated constants; docs/models.md "
                         "(default: instanton)")
