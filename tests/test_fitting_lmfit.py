@@ -290,3 +290,9 @@ def test_plain_fit_does_not_import_lmfit_or_scipy_stats():
                          check=True).stdout.split("\n")
     assert out[0] == "[]"
     assert out[1] == "True True"
+
+
+@pytest.mark.parametrize("bad", [0, -3, 2.5, "10", True])
+def test_max_nfev_must_be_a_positive_integer(marko, bad):
+    with pytest.raises(ParameterError, match="max_nfev"):
+        fit_hat_curves(marko, "marko2007", max_nfev=bad)

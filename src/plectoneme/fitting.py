@@ -749,6 +749,10 @@ def fit_hat_curves(data: HatData, model: str = "marko2007",
         raise ParameterError("torque_err is only used with use_torque=True")
     _check_data_weights(data)
     ci_sigmas = _ci_sigmas(ci)
+    if max_nfev is not None and (isinstance(max_nfev, bool) or not isinstance(
+            max_nfev, (int, np.integer)) or max_nfev < 1):
+        raise ParameterError("max_nfev (the fit's limit on residual evaluations) must be a "
+                             f"positive integer or None, got {max_nfev!r}")
     if emcee is not None:
         _check_emcee_args(emcee, len(free_names), emcee_options)
 
