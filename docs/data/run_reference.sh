@@ -187,3 +187,8 @@ plectoneme simulate --force 0.6 --length 1050 --turns 4.75 5 5.25 5.5 5.75 6 6.2
 # the same session, 16:52 UTC on, both cores: a replica of the 0.4 pN, 1500-nm transition
 # ladder (seed 2028; not merged)
 plectoneme simulate --force 0.4 --length 1500 --turns 5.5 5.75 6 6.25 6.5 6.75 7 --steps 4000000 --equilibrate 1000000 --chains 4 --seed 2028 --workers 2 --no-progress --out $RUNS/F0.4_L1500_transition_replica > $RUNS/F0.4_L1500_transition_replica.log 2>&1
+# F3_L1500 (seventh session of 2026-12-24, 17:44 UTC on, both cores): a blind condition,
+# the models' numbers committed first in docs/predictions/F3_L1500.json; main ladder, then
+# the transition ladder
+plectoneme simulate --force 3 --length 1500 --turns 0 4 8 12 14 15 18 19 20 21 22 23 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F3_L1500 > $RUNS/F3_L1500.log 2>&1
+plectoneme simulate --force 3 --length 1500 --turns 15.5 15.75 16 16.25 16.5 16.75 17 17.25 17.5 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F3_L1500_transition > $RUNS/F3_L1500_transition.log 2>&1
