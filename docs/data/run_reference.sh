@@ -192,7 +192,11 @@ plectoneme simulate --force 0.4 --length 1500 --turns 5.5 5.75 6 6.25 6.5 6.75 7
 # the transition ladder
 plectoneme simulate --force 3 --length 1500 --turns 0 4 8 12 14 15 18 19 20 21 22 23 --steps 3000000 --equilibrate 800000 --chains 4 --seed 2026 --workers 2 --no-progress --out $RUNS/F3_L1500 > $RUNS/F3_L1500.log 2>&1
 plectoneme simulate --force 3 --length 1500 --turns 15.5 15.75 16 16.25 16.5 16.75 17 17.25 17.5 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F3_L1500_transition > $RUNS/F3_L1500_transition.log 2>&1
-# F3_L1500_plateau (the same session, after the transition ladder): the main ladder's
-# 18-23 turns came out unequilibrated at 3e6 moves, so the post-buckling window again at
-# 2x the moves and 2.5x the equilibration (as F4_L750_plateau); the "_plateau" ladder wins
+# the same session, 18:44 UTC on, both cores: a replica of the F3_L1500 transition ladder
+# (seed 2028; not merged): its four chains disagreed at every point (one buckled at ~16.1
+# turns, another at ~16.85), so the scatter between ladders is the honest error
+plectoneme simulate --force 3 --length 1500 --turns 15.5 15.75 16 16.25 16.5 16.75 17 17.25 17.5 --steps 5000000 --equilibrate 1000000 --chains 4 --seed 2028 --workers 2 --no-progress --out $RUNS/F3_L1500_transition_replica > $RUNS/F3_L1500_transition_replica.log 2>&1
+# F3_L1500_plateau (after the replica): the main ladder's 18-23 turns came out
+# unequilibrated at 3e6 moves, so the post-buckling window again at 2x the moves and 2.5x
+# the equilibration (as F4_L750_plateau); the "_plateau" ladder wins its turns
 plectoneme simulate --force 3 --length 1500 --turns 18 19 20 21 22 23 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F3_L1500_plateau > $RUNS/F3_L1500_plateau.log 2>&1
