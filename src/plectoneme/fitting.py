@@ -573,13 +573,19 @@ class _Problem:
         return self.penalised(self.raw(p))
 
 
+@dataclass
 class _LeastSquaresOutcome:
     """What fit_hat_curves reads of a least-squares run (the attributes lmfit's
-    MinimizerResult had for it): x, success, status, message, nfev, jac, active_mask,
-    aborted."""
+    MinimizerResult had for it)."""
 
-    def __init__(self, **kw: Any) -> None:
-        self.__dict__.update(kw)
+    x: np.ndarray
+    success: bool
+    status: int | None
+    message: str
+    nfev: int
+    jac: Any
+    active_mask: np.ndarray
+    aborted: bool
 
 
 class _Abort(Exception):
@@ -794,7 +800,7 @@ def fit_hat_curves(data: HatData, model: str = "marko2007",
     # same method, tolerances, bounds and evaluation limit; lmfit itself, ~1 s to import,
     # is loaded only for confidence intervals and posteriors: _lmfit_best)
     out = _least_squares(lambda xx: prob.penalised(prob.raw_x(xx)), x0, lb, ub, max_nfev)
-    x = np.asarray(out.x, dtype=float)
+    x = np.array(out.x, dtype=np.float64)
     r_best = prob.raw_x(x)
     penalized = ~np.isfinite(r_best)
     n_pen = int(penalized.sum())
