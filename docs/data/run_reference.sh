@@ -200,3 +200,13 @@ plectoneme simulate --force 3 --length 1500 --turns 15.5 15.75 16 16.25 16.5 16.
 # unequilibrated at 3e6 moves, so the post-buckling window again at 2x the moves and 2.5x
 # the equilibration (as F4_L750_plateau); the "_plateau" ladder wins its turns
 plectoneme simulate --force 3 --length 1500 --turns 18 19 20 21 22 23 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2027 --workers 2 --no-progress --out $RUNS/F3_L1500_plateau > $RUNS/F3_L1500_plateau.log 2>&1
+# The machine of the seventh session of 2026-12-24 was shut down at its end: the raw runs
+# of every condition went with it, as in the first session of 2026-12-17 (docs/data keeps
+# their tables; the replicas' comparisons are in docs/figures/replica*.json).
+# F3_L1500_transition_long (eighth session of 2026-12-24, 20:07 UTC on, both cores): the
+# blind condition's transition, least converged of the reference set (its chains disagreed
+# at every point), again at 3.2x the moves per chain and 4x the equilibration on the 7
+# points around the crossing (seed 2029); merged onto docs/data with
+# `python docs/data/collect.py /work/runs --base docs/data`; it wins its turns over the
+# "_transition" ladder
+plectoneme simulate --force 3 --length 1500 --turns 16 16.25 16.5 16.75 17 17.25 17.5 --steps 16000000 --equilibrate 4000000 --chains 4 --seed 2029 --workers 2 --no-progress --out $RUNS/F3_L1500_transition_long > $RUNS/F3_L1500_transition_long.log 2>&1
