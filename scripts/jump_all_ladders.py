@@ -14,11 +14,18 @@ larger of the two errors (``--label``: another model column of the table, e.g. "
 simulation's error is larger.  The reference data (docs/data) and the validation table keep
 the reference ladders' values: this is the check of how much the verdict depends on which
 ladder is the reference.
+
+``--data DIR`` (default docs/data): where a condition's reference in docs/data
+(``F{F}_L{L}_summary.csv``) is no longer the ladder its replica checks compared (a longer
+ladder merged onto it later, which wins its turns: docs/data/collect.py), the current
+reference is one more independent ladder, listed first (eighth session of 2026-12-24:
+3 pN, 1500 nm, whose ``_transition_long`` ladder replaced the ``_transition`` one).
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import math
 import re
@@ -47,13 +54,33 @@ def model_values(folder: Path, label: str = "domains") -> dict[tuple[float, floa
             {q: float(c["quantities"][q][label][0]) for q, _, _ in QUANTS} for c in table}
 
 
-def combine(checks: list[dict], q: str) -> dict:
+def current_reference(data: Path, F: float, L: float) -> dict[str, float] | None:
+    """The condition's summary in docs/data (buckling and jump with errors), or None."""
+    path = data / f"F{F:g}_L{L:g}_summary.csv"
+    if not path.is_file():
+        return None
+    with path.open(newline="") as fh:
+        row = next(csv.DictReader(fh), None)
+    if row is None:
+        return None
+    try:
+        return {k: float(row[k]) for q, _, _ in QUANTS for k in (q, q + "_err")}
+    except (KeyError, ValueError):
+        return None
+
+
+def combine(checks: list[dict], q: str, current: dict[str, float] | None = None) -> dict:
     ref = checks[0]["reference"]
     for c in checks[1:]:  # the reference is the same ladder in every check
         if not math.isclose(c["reference"][q], ref[q], rel_tol=1e-9):
             raise SystemExit(f"replica checks disagree on the reference's {q}")
     v = [ref[q]] + [c["replica"][q] for c in checks]
     e = [ref[q + "_err"]] + [c["replica"][q + "_err"] for c in checks]
+    if current is not None and not all(
+            math.isclose(current[k], ref[k], rel_tol=1e-6) for k, _, _ in QUANTS):
+        # docs/data's reference is a later ladder than the one the checks compared
+        v.insert(0, current[q])
+        e.insert(0, current[q + "_err"])
     n = len(v)
     mean = sum(v) / n
     sd = math.sqrt(sum((x - mean) ** 2 for x in v) / (n - 1))
@@ -66,8 +93,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("folder", nargs="?", default="docs/figures")
     ap.add_argument("--json", help="write the table here")
     ap.add_argument("--label", default="domains", help="the model column (default domains)")
+    ap.add_argument("--data", default="docs/data",
+                    help="the reference tables (default docs/data): a condition whose "
+                         "reference there is a later ladder than its checks' gets it as "
+                         "one more ladder")
     a = ap.parse_args(argv)
     folder = Path(a.folder)
+    data = Path(a.data)
     models = model_values(folder, a.label)
     rows = []
     print(f"| condition | quantity | ladders | mean +- scatter (claimed) | {a.label} | "
@@ -75,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|---|---|---|")
     for (F, L), checks in sorted(conditions(folder).items()):
         for q, label, nd in QUANTS:
-            c = combine(checks, q)
+            c = combine(checks, q, current_reference(data, F, L))
             mod = models[(F, L)][q]
             err = max(c["scatter_err"], c["claimed_err"])
             rel = (mod - c["mean"]) / c["mean"]
