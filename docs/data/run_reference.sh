@@ -210,3 +210,8 @@ plectoneme simulate --force 3 --length 1500 --turns 18 19 20 21 22 23 --steps 60
 # `python docs/data/collect.py /work/runs --base docs/data`; it wins its turns over the
 # "_transition" ladder
 plectoneme simulate --force 3 --length 1500 --turns 16 16.25 16.5 16.75 17 17.25 17.5 --steps 16000000 --equilibrate 4000000 --chains 4 --seed 2029 --workers 2 --no-progress --out $RUNS/F3_L1500_transition_long > $RUNS/F3_L1500_transition_long.log 2>&1
+# F2_L1500_transition_long (the same session, 21:40 UTC on, both cores): the 3 pN, 1500-nm
+# ladder's buckled state moved by 8-13 nm with 4x the equilibration, so the 2 pN, 1500-nm
+# transition (6e6 + 1e6 moves before) again at 2x the moves and 4x the equilibration on
+# its 5 points around the crossing (seed 2029)
+plectoneme simulate --force 2 --length 1500 --turns 12.75 13 13.25 13.5 13.75 --steps 12000000 --equilibrate 4000000 --chains 4 --seed 2029 --workers 2 --no-progress --out $RUNS/F2_L1500_transition_long > $RUNS/F2_L1500_transition_long.log 2>&1
