@@ -32,9 +32,11 @@ from pathlib import Path
 import numpy as np
 from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigs
 
+from plectoneme.units import KB_PN_NM_PER_K
+
 #: Burkhardt's constant of a worm-like chain between two hard walls (per direction)
 BURKHARDT_SLIT = 1.1036
-KT = 4.14  # pN nm at 300 K, the simulation's (docs/simulation.md)
+KT = KB_PN_NM_PER_K * 300.0  # pN nm, the simulation's temperature (docs/simulation.md)
 KB = 205.0  # pN nm^2, the simulation's bending modulus
 
 

@@ -106,8 +106,9 @@ def main(argv: list[str] | None = None) -> int:
           "difference |")
     print("|---|---|---|---|---|---|")
     for (F, L), checks in sorted(conditions(folder).items()):
+        current = current_reference(data, F, L)
         for q, label, nd in QUANTS:
-            c = combine(checks, q, current_reference(data, F, L))
+            c = combine(checks, q, current)
             mod = models[(F, L)][q]
             err = max(c["scatter_err"], c["claimed_err"])
             rel = (mod - c["mean"]) / c["mean"]
