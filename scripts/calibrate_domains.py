@@ -73,8 +73,11 @@ def read_table(path: str | Path) -> dict[str, np.ndarray]:
 def calibrate(table: dict[str, np.ndarray], error_scale: float = 1.0,
               use_p_buckled: bool = True,
               segment_length: float = SIMULATION_SEGMENT_NM,
-              options: dict | None = None) -> dict:
-    """The least-squares calibration described in the module docstring."""
+              options: dict | None = None,
+              start: tuple[float, float] = (0.55, -5.0)) -> dict:
+    """The least-squares calibration described in the module docstring (``start``: the
+    initial (confinement, loop_free_energy); an experiment whose model has no finite
+    residuals at the default start gives its own)."""
     F = float(table["force_pN"][0])
     t = table["turns"]
     params: dict[str, float] = {"segment_length": segment_length}
@@ -102,7 +105,7 @@ def calibrate(table: dict[str, np.ndarray], error_scale: float = 1.0,
             parts.append((c.p_buckled - pb) / pe)
         return np.concatenate(parts)
 
-    sol = least_squares(resid, x0=[0.55, -5.0], bounds=([0.05, -30.0], [3.0, 30.0]),
+    sol = least_squares(resid, x0=list(start), bounds=([0.05, -30.0], [3.0, 30.0]),
                         x_scale=[0.1, 1.0], diff_step=1e-3)
     dof = max(sol.fun.size - 2, 1)
     chi2 = float(np.sum(sol.fun**2))

@@ -16,6 +16,7 @@
     PYTHONPATH=src python scripts/domains_experiments.py needed [DATA_DIR] [--no-neck] [--instanton M]
     PYTHONPATH=src python scripts/domains_experiments.py curlshare S [DATA_DIR]
     PYTHONPATH=src python scripts/domains_experiments.py fshift DELTA_PN [DATA_DIR]
+    PYTHONPATH=src python scripts/domains_experiments.py chord GAMMA [B_NM] [DATA_DIR] [--slit] [--polygon]
     PYTHONPATH=src python scripts/domains_experiments.py wall 100 lnlp 2   (several at once)
 
 Each experiment changes one ingredient of the model *in this process only*, recalibrates
@@ -93,6 +94,19 @@ constants 0.580, -1.54 kT).
 1 before it, 0 for no curl state), recalibrates the two constants as above and prints the
 validation table of every condition in DATA_DIR (default docs/data) with its misses
 (docs/domains-history.md, finding 22).
+
+``chord`` gives the superhelix the hard core of the simulated chain: its strands are
+polygons of B_NM-long chords (default 3 nm, the simulator's segment) whose midpoints sag
+toward the superhelix axis, i.e. toward the partner strand, by s = b^2 cos^2(alpha) / (8 r)
+each, and the simulator's excluded volume is a segment-segment distance >= d.  At a given
+vertex radius r the gap of the Odijk term is then 2 r - d - GAMMA b^2 cos^2(alpha) / r:
+GAMMA = 1/6 is the sag of both strands averaged along a chord (4 s / 3), 3/16 the largest
+sag with the vertices of the two strands half a segment apart (1.5 s, the registry the
+strands prefer), 1/4 with vertices facing (2 s); scripts/chord_hard_core.py computes it
+exactly, 0.233 averaged over the registry.  ``--slit`` multiplies the Odijk term by the
+discrete chain's slit ratio at the effective gap as well (scripts/discrete_confinement.py,
+finding 24: 0.96 at 0.4 nm, 1.012 at 1.1 nm).  Recalibrated, with the validation table of
+DATA_DIR (docs/domains-history.md, finding 26).
 
 ``family`` is not a recalibration: it prints the Coyne family (Purohit eqs. 8, 25; z2 = z3
 = 1, z1 = 2 m'^2 - 1) as a path from the straight chain (m' = 1) to the end loop at the
@@ -363,6 +377,107 @@ def use_geometric_offset(dz: float) -> None:
     D.solve = solve  # type: ignore[assignment]
 
 
+def slit_ratio(b: float):  # type: ignore[no-untyped-def]
+    """ln h -> ln R(h): the discrete b-chain's confinement free energy between hard walls over
+    the continuum's (scripts/discrete_confinement.py, Kb 205 pN nm^2, 300 K) on 0.15-12 nm,
+    a cubic spline in ln h; R = 1 + (R(12) - 1) (12 / h)^(2/3) beyond (the continuum as
+    h -> inf), R(0.15) below."""
+    import discrete_confinement as Q
+    from scipy.interpolate import CubicSpline
+
+    A = Q.KB / Q.KT
+    hh = np.geomspace(0.15, 12.0, 16)
+    lr = np.log([Q.discrete(float(h), b, A) / Q.continuum(float(h), A) for h in hh])
+    spl = CubicSpline(np.log(hh), lr)
+
+    def ln_ratio(g: np.ndarray) -> np.ndarray:
+        x = np.log(np.clip(g, hh[0], None))
+        far = np.log1p(np.expm1(lr[-1]) * (hh[-1] / np.maximum(g, hh[-1])) ** (2.0 / 3.0))
+        return np.where(x > np.log(hh[-1]), far, spl(np.minimum(x, np.log(hh[-1]))))
+    return ln_ratio
+
+
+def chord_turn(rr: np.ndarray, aa: np.ndarray, b: float) -> np.ndarray:
+    """The helix angle Delta a chord of length b spans on the helix of radius rr, pitch
+    angle aa: 2 r^2 (1 - cos Delta) + r^2 tan^2(alpha) Delta^2 = b^2 (Newton from the
+    arc's b cos(alpha) / r, which lies below the root)."""
+    t2 = np.tan(aa) ** 2
+    x = b * np.cos(aa) / rr
+    for _ in range(6):
+        g = 2 * rr**2 * (1 - np.cos(x)) + rr**2 * t2 * x * x - b * b
+        x = x - g / (2 * rr**2 * (np.sin(x) + t2 * x))
+    return x
+
+
+def polygon_writhe_factor(rr: np.ndarray, aa: np.ndarray, b: float) -> np.ndarray:
+    """Writhe per length of two interwound b-polygons with their vertices on the helices,
+    over the continuum's sin(2 alpha) / (4 pi r): 1 + (b kappa)^2 / 6, kappa = cos^2(alpha)
+    / r the helix curvature (the Gauss sum of scripts/chord_hard_core.py --writhe: 1.0077,
+    1.0134, 1.0020 at the superhelices of 2, 4, 0.4 pN, against 1.0078, 1.0135, 1.0020)."""
+    return 1.0 + (b * np.cos(aa) ** 2 / rr) ** 2 / 6.0
+
+
+def use_chord(gamma: float, b: float, slit: bool = False, polygon: bool = False) -> None:
+    """The superhelix with the simulated chain's chord hard core (``chord``, finding 26): the
+    Odijk gap 2 r - d - gamma b^2 cos^2(alpha) / r, alpha minimised with it; with ``slit``
+    the Odijk term also times the discrete chain's slit ratio R(gap) (``slit_ratio``); with
+    ``polygon`` the bending and writhe are the inscribed polygon's too: the joints'
+    kappa_m kT (1 - cos theta) per b (the simulator's matched stiffness, 1 - cos theta =
+    2 r^2 (1 - cos Delta)^2 / b^2) and the writhe times polygon_writhe_factor."""
+    ln_r = slit_ratio(b) if slit else None
+    if polygon:
+        from plectoneme.loop_weight import matched_kappa
+
+        kT300 = 300.0 * D.KB_PN_NM_PER_K
+        kap = matched_kappa(205.0 / kT300, b) * kT300  # pN nm (Kb 205, 300 K: the reference)
+
+    def chord_raw(rr, aa, gg, tt, Kb, conf, *_):  # type: ignore[no-untyped-def]
+        # (the model's own b and kappa arguments, eqs. S5-S7, are ignored: this is the
+        # experiment on the continuum's superhelix that led to them)
+        geff = gg - gamma * b * b * np.cos(aa) ** 2 / rr
+        ok = geff > 0.0
+        gsafe = np.where(ok, geff, 1.0)
+        odijk = conf / gsafe ** (2.0 / 3.0)
+        if ln_r is not None:
+            odijk = odijk * np.exp(ln_r(gsafe))
+        if polygon:
+            bend = kap * 2.0 * rr**2 * (1.0 - np.cos(chord_turn(rr, aa, b))) ** 2 / b**3
+            wr = np.sin(2.0 * aa) / (2.0 * rr) * polygon_writhe_factor(rr, aa, b)
+        else:
+            bend = Kb * np.cos(aa) ** 4 / (2.0 * rr**2)
+            wr = np.sin(2.0 * aa) / (2.0 * rr)
+        return bend + np.where(ok, odijk, 1e6) - tt * wr
+
+    def chord_alpha(rr, aa, gg, tt, Kb, conf, *_):  # type: ignore[no-untyped-def]
+        # the pitch angle minimising the energy with the chord term (whose gap depends
+        # on alpha): Newton on d f / d alpha from the quartic's root, so that
+        # w = sin(2 alpha) / (4 pi r) stays -(1/2 pi) d f_p / d tau (the envelope)
+        h = 1e-5
+        for _ in range(4):
+            fm, f0, fp = (chord_raw(rr, aa + e, gg, tt, Kb, conf) for e in (-h, 0.0, h))
+            den = fm - 2.0 * f0 + fp
+            aa = aa - np.where(den > 0, 0.5 * h * (fp - fm) / np.where(den > 0, den, 1.0),
+                               0.0)
+        return aa
+
+    def chord_energy(rr, aa, gg, tt, Kb, conf, *_):  # type: ignore[no-untyped-def]
+        return chord_raw(rr, chord_alpha(rr, aa, gg, tt, Kb, conf), gg, tt, Kb, conf)
+
+    plain = D.superhelix
+
+    def chord_superhelix(tau, Kb, kT, diameter, confinement, *_):  # type: ignore[no-untyped-def]
+        f, w, r, al = plain(tau, Kb, kT, diameter, confinement)  # the continuum's, patched
+        conf = confinement * kT / (Kb / kT) ** (1.0 / 3.0)
+        al = chord_alpha(r, al, 2.0 * r - diameter, np.asarray(tau, float), Kb, conf)
+        w = np.sin(2.0 * al) / (4.0 * np.pi * r)
+        return f, w * polygon_writhe_factor(r, al, b) if polygon else w, r, al
+
+    D._superhelix_energy = chord_energy
+    D.superhelix = chord_superhelix
+    D._superhelix_nodes.cache_clear()
+    D._prepared.cache_clear()
+
+
 def use_lnlp(alpha: float, l0: float, per_lambda: bool = False) -> None:
     orig = D._states
 
@@ -592,8 +707,8 @@ def main(argv: list[str]) -> int:
         delta = float(argv[1])
         plain = D.superhelix
 
-        def shifted(tau, Kb, kT, diameter, confinement):  # type: ignore[no-untyped-def]
-            f, w, r, al = plain(tau, Kb, kT, diameter, confinement)
+        def shifted(tau, Kb, kT, diameter, confinement, *rest):  # type: ignore[no-untyped-def]
+            f, w, r, al = plain(tau, Kb, kT, diameter, confinement, *rest)
             return f - delta, w, r, al
 
         D.superhelix = shifted
@@ -603,6 +718,33 @@ def main(argv: list[str]) -> int:
         r = C.calibrate(C.read_table(data / "F2_L750_points.csv"))
         print(f"fshift {argv[1]}: confinement {r['confinement']:.4f}, loop_free_energy "
               f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            res = validate(data, domains_params={"confinement": r["confinement"],
+                                                 "loop_free_energy": r["loop_free_energy_kT"]},
+                           models=[("domains", "domains", {})])
+        print(markdown_table(res))
+        print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
+        return 0
+    if argv and argv[0] == "chord" and len([a for a in argv if a[:2] != "--"]) in (2, 3, 4):
+        from plectoneme.validation import count_misses, markdown_table, validate
+
+        slit, polygon = "--slit" in argv, "--polygon" in argv
+        argv = [a for a in argv if a not in ("--slit", "--polygon")]
+        gamma = float(argv[1])
+        b = float(argv[2]) if len(argv) > 2 else C.SIMULATION_SEGMENT_NM
+
+        use_chord(gamma, b, slit, polygon)
+        D._superhelix_nodes.cache_clear()
+        D._prepared.cache_clear()
+        data = Path(argv[3]) if len(argv) > 3 else DOCS_DATA
+        # the default start (lfe -5 kT) has domains so cheap that the chord's dearer
+        # superhelix leaves points without a solution there: start near the default's
+        r = C.calibrate(C.read_table(data / "F2_L750_points.csv"), start=(0.53, 0.4))
+        print(f"chord {gamma:g} (b = {b:g} nm{', discrete slit law' if slit else ''}"
+              f"{', polygon bending and writhe' if polygon else ''}): confinement {r['confinement']:.4f}, "
+              f"loop_free_energy {r['loop_free_energy_kT']:.3f} kT, chi2/dof "
+              f"{r['chi2_dof']:.2f}")
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             res = validate(data, domains_params={"confinement": r["confinement"],

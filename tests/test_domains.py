@@ -449,7 +449,8 @@ def test_neck_option():
     # table's spline in m of the second session of 2026-12-18 moved them by < 0.01 turns
     # and 0.3 nm), and as the stretched part on the whole sphere with the nearer pole's
     # writhe (2026-12-24, finding 14) moved them, by +0.017 turns and -0.95 nm: 7.21, 52.35
-    s = get_model("domains", end_loop="scaling", neck=False).curve(
+    # (with the continuum's superhelix, as then: the polygons of eqs. S5-S7 came after)
+    s = get_model("domains", end_loop="scaling", neck=False, superhelix="continuum").curve(
         2.0, np.arange(0.0, 22.0, 0.05),
         {"segment_length": 3.0, "confinement": 0.580, "loop_free_energy": -1.54}).transition()
     assert s["buckling_turns"] == pytest.approx(7.21, abs=0.01)
@@ -561,3 +562,39 @@ def test_domains_the_detector_cannot_see_are_reported():
         c0 = get_model("domains").curve(2.0, t, {"diameter": 10.0, "detect_min_contour": 0.0})
     assert not any("does not see" in str(w.message) for w in rec)
     assert np.isfinite(c0.buckling_turns)
+
+
+def test_polygon_superhelix():
+    """Eqs. (S5)-(S7): the simulated chain's superhelix (segment_length b > 0) is two
+    b-polygons; at b = 0 it is the continuum's exactly, and the option superhelix
+    "continuum" gives the discrete chain's stretched part with the continuum's superhelix
+    (the model before the ninth session of 2026-12-24, with its own constants)."""
+    tau = np.array([7.0, 18.3, 30.0])
+    f0, w0, r0, _ = D.superhelix(tau, KB, KT, 4.0, 0.55)
+    fz, wz, _, _ = D.superhelix(tau, KB, KT, 4.0, 0.55, 0.0)
+    assert np.array_equal(f0, fz) and np.array_equal(w0, wz)
+    f3, w3, r3, a3 = D.superhelix(tau, KB, KT, 4.0, 0.55, 3.0)
+    # the chords' sag costs gap: the polygons' superhelix is wider and dearer at fixed c,
+    # more so at high torque, where the gap 2r - d is small against the sag
+    assert np.all(r3 > r0) and np.all(f3 > f0)
+    assert np.all(np.diff(f3 - f0) > 0)
+    # the vertices' closest approach 2 r - CHORD_GAMMA b^2 cos^2 / r exceeds d by the gap the
+    # Odijk term balances; CHORD_GAMMA is the registry average of scripts/chord_hard_core.py
+    assert D.CHORD_GAMMA == pytest.approx(0.233, abs=0.002)
+    # the writhe is the envelope's: w = -(1/2 pi) d f_p / d tau, with the polygons' factor
+    h = 1e-3
+    fp = D.superhelix(tau + h, KB, KT, 4.0, 0.55, 3.0)[0]
+    fm = D.superhelix(tau - h, KB, KT, 4.0, 0.55, 3.0)[0]
+    assert w3 == pytest.approx(-(fp - fm) / (2 * h) / (2 * np.pi), rel=2e-3)
+    assert np.all(D.polygon_writhe_factor(r3, a3, 3.0) > 1.0)
+    # the option: identical to b = 0 in the superhelix, the stretched part still discrete
+    prm = {"segment_length": 3.0, "confinement": 0.571, "loop_free_energy": 0.44}
+    old = get_model("domains", superhelix="continuum")
+    assert old.resolve(None)["confinement"] == pytest.approx(0.571)
+    T_old = D.tables(old.domain_params(2.0, prm))
+    T_new = D.tables(get_model("domains").domain_params(2.0, prm))
+    spl0 = D.superhelix_spline(float(T_old["tau"][-1]), KB, KT, 4.0, 0.571)[0]
+    assert T_old["f_p"] == pytest.approx(spl0(T_old["tau"]), rel=1e-12, abs=1e-12)
+    assert not np.allclose(T_old["f_p"], T_new["f_p"])
+    with pytest.raises(ParameterError, match="superhelix must be one of polygon, continuum"):
+        get_model("domains", superhelix="helix")

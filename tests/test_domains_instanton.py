@@ -250,3 +250,28 @@ def test_curl_state_is_half_the_chains_gaussian_weight(monkeypatch):
     half, full, none = node(0.5), node(1.0), node(1e-300)
     assert half - none == pytest.approx(0.5 * (full - none), rel=1e-12)
     assert half - none > 0.5 * none   # the curl is a sizeable part of the node
+
+
+def test_command_line_superhelix():
+    # plectoneme curve --superhelix continuum: the simulated chain's stretched part with the
+    # continuum's superhelix and that model's own constants (the model before eqs. S5-S7),
+    # recorded in the JSON's parameters; the default is the polygons'; refused elsewhere
+    import json
+    import subprocess
+    import sys
+
+    run = [sys.executable, "-m", "plectoneme", "curve", "--force", "2", "--turns", "6:9:0.5",
+           "--segment-length", "3", "--json"]
+    new = json.loads(subprocess.run(run + ["--model", "domains"], capture_output=True,
+                                    text=True, check=True).stdout)
+    old = json.loads(subprocess.run(run + ["--model", "domains", "--superhelix", "continuum"],
+                                    capture_output=True, text=True, check=True).stdout)
+    assert new["parameters"]["superhelix"] == "polygon"
+    assert old["parameters"]["superhelix"] == "continuum"
+    assert old["parameters"]["confinement"] == D.CONTINUUM_SUPERHELIX_CONSTANTS[
+        ("instanton", False)]["confinement"]
+    assert new["parameters"]["confinement"] == D.INSTANTON_CONSTANTS[False]["confinement"]
+    assert new["curves"] != old["curves"]
+    bad = subprocess.run(run + ["--model", "marko2007", "--superhelix", "continuum"],
+                         capture_output=True, text=True, check=False)
+    assert bad.returncode != 0 and "--superhelix applies to domains only" in bad.stderr

@@ -252,7 +252,7 @@ def test_get_model_refuses_options_the_model_does_not_take():
     from plectoneme.models import MODEL_OPTIONS
 
     with pytest.raises(ParameterError, match=r"model domains takes the options stretched, "
-                                             r"detector, neck, end_loop; got end_lop"):
+                                             r"detector, neck, end_loop, superhelix; got end_lop"):
         get_model("domains", end_lop="scaling")
     with pytest.raises(ParameterError, match="model marko2007 takes no options; got closure"):
         get_model("marko2007", closure="constant-torque")

@@ -455,10 +455,14 @@ def purohit_options(args: argparse.Namespace, model_name: str,
 #: (the default, without the neck term) or the scaling one (with it), each with its own
 #: calibrated constants
 END_LOOP_CHOICES: tuple[str, ...] = ("instanton", "scaling")
+#: the simulated chain's superhelix (with --segment-length > 0; eqs. S5-S7): the polygons'
+#: (default) or the continuum's (the model before the ninth session of 2026-12-24)
+SUPERHELIX_CHOICES: tuple[str, ...] = ("polygon", "continuum")
 
 
 def add_domains_options(p: argparse.ArgumentParser) -> None:
-    """``--end-loop`` (default None: refused for other models when given)."""
+    """``--end-loop`` and ``--superhelix`` (default None: refused for other models when
+    given)."""
     p.add_argument("--end-loop", dest="end_loop", choices=list(END_LOOP_CHOICES), default=None,
                    help="domains only: the end loop's weight, 'instanton' (eqs. D7, D7': the "
                         "chain's own Gaussian weight about the Coyne loop, without the neck "
@@ -466,17 +470,29 @@ def add_domains_options(p: argparse.ArgumentParser) -> None:
                         "scaling measure and the neck term of eq. D4, the default before "
                         "2026-12-24), each with its own calibrated constants; docs/models.md "
                         "(default: instanton)")
+    p.add_argument("--superhelix", dest="superhelix", choices=list(SUPERHELIX_CHOICES),
+                   default=None,
+                   help="domains only, with --segment-length > 0 (the simulated chain): its "
+                        "superhelix of b-polygons, 'polygon' (eqs. S5-S7: the chords' sag in "
+                        "the hard core, the joints' bending, the polygons' writhe), or the "
+                        "continuum's, 'continuum' (the model before the ninth session of "
+                        "2026-12-24, with its own calibrated constants); at segment length 0 "
+                        "the two are the same (default: polygon)")
 
 
 def domains_options(args: argparse.Namespace, model_name: str) -> dict[str, Any]:
-    """The domains options given (end_loop; the neck follows it, on with 'scaling' and off
-    with 'instanton', as each was calibrated); refused (one line) for any other model."""
-    v = getattr(args, "end_loop", None)
-    if v is None:
-        return {}
-    if model_name != "domains":
-        refuse_unless("--end-loop", "domains", model_name)
-    return {"end_loop": v}
+    """The domains options given (end_loop, the neck following it, on with 'scaling' and off
+    with 'instanton', as each was calibrated; superhelix); refused (one line) for any other
+    model."""
+    out: dict[str, Any] = {}
+    for name, flag in (("end_loop", "--end-loop"), ("superhelix", "--superhelix")):
+        v = getattr(args, name, None)
+        if v is None:
+            continue
+        if model_name != "domains":
+            refuse_unless(flag, "domains", model_name)
+        out[name] = v
+    return out
 
 
 def add_json(p: argparse.ArgumentParser, what: str = "the result") -> None:

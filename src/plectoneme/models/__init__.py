@@ -21,13 +21,13 @@ MODEL_NAMES: tuple[str, ...] = ("purohit2008", "marko2007", "moroz-nelson", "wlc
 #: the options each model takes (its constructor's keywords); the others take none
 MODEL_OPTIONS: dict[str, tuple[str, ...]] = {
     "purohit2008": ("closure", "helix_energy", "fluctuation", "buckling", "end_correction"),
-    "domains": ("stretched", "detector", "neck", "end_loop"),
+    "domains": ("stretched", "detector", "neck", "end_loop", "superhelix"),
 }
 
 
 def get_model(name: str, **options: Any) -> Model:
     """The model called ``name``; ``options`` go to purohit2008 (closure, ...) and to
-    domains (``stretched``, ``detector``, ``neck``, ``end_loop``); the other models take
+    domains (``stretched``, ``detector``, ``neck``, ``end_loop``, ``superhelix``); the other models take
     none.  An option the model does not take is a ParameterError (it was dropped silently
     before the fourth session of 2026-12-24: a misspelt option gave the default model)."""
     if name not in REGISTRY:

@@ -101,8 +101,10 @@ LOOP_CUT_S1 = np.array([1.91501, 1.91478, 1.91409, 1.91293, 1.91131, 1.90921, 1.
 
 #: calibrated effective constants of end_loop "scaling" (docs/models.md, "domains:
 #: calibration"); the default end loop, "instanton", has its own (INSTANTON_CONSTANTS)
-SCALING_CONFINEMENT = 0.562
-SCALING_LOOP_FREE_ENERGY_KT = -4.50
+#: (0.562, -4.50 kT before the ninth session of 2026-12-24, with the continuum's superhelix
+#: for the simulated chain too)
+SCALING_CONFINEMENT = 0.541
+SCALING_LOOP_FREE_ENERGY_KT = -4.54
 
 #: the twist part of the stretched chain: the numerical ground state of
 #: ``plectoneme.twisted_wlc`` (eq. W1, default) or the Moroz-Nelson expansion
@@ -214,8 +216,22 @@ END_LOOPS = ("scaling", "instanton")
 #: the constants of end_loop "instanton" (with neck False, and with neck True), calibrated
 #: once on the simulation at 2 pN, 750 nm like the defaults (docs/models.md, "The end loop
 #: from the chain"); they are that option's defaults
-INSTANTON_CONSTANTS = {False: {"confinement": 0.571, "loop_free_energy": 0.44},
-                       True: {"confinement": 0.554, "loop_free_energy": -2.47}}
+#: (0.571, +0.44 kT and 0.554, -2.47 kT before the ninth session of 2026-12-24, when the
+#: calibration's model of the simulated chain had the continuum's superhelix, not eqs. S5-S7)
+INSTANTON_CONSTANTS = {False: {"confinement": 0.550, "loop_free_energy": 0.40},
+                       True: {"confinement": 0.533, "loop_free_energy": -2.52}}
+#: the superhelix of the simulated chain (segment_length b > 0): "polygon", two b-polygons
+#: with the chords' sag in the hard core, the joints' bending and the polygons' writhe (eqs.
+#: S5-S7, the default since the ninth session of 2026-12-24, finding 26); "continuum", the
+#: continuum's superhelix with the discrete chain's stretched part only (the model before
+#: it).  At segment_length 0 (DNA) the two are the same.
+SUPERHELICES = ("polygon", "continuum")
+#: the constants of superhelix "continuum", its own calibration (the defaults until the
+#: ninth session of 2026-12-24), by (end_loop, neck)
+CONTINUUM_SUPERHELIX_CONSTANTS = {
+    ("instanton", False): {"confinement": 0.571, "loop_free_energy": 0.44},
+    ("instanton", True): {"confinement": 0.554, "loop_free_energy": -2.47},
+    ("scaling", True): {"confinement": 0.562, "loop_free_energy": -4.50}}
 #: eq. (D7'): the share of the Coyne loop's Gaussian weight (plectoneme.loop_weight, taken
 #: with the modulus of its one negative mode) that is the curl's own state: 1/2, the
 #: steepest-descent weight of a saddle of index one (Langer, Ann. Phys. 41, 108 (1967);
@@ -310,18 +326,32 @@ NEWTON_SUPERHELIX = 3
 N_GAP = 45
 
 
-def superhelix_spline(tau_max: float, Kb: float, kT: float, d: float, c: float):  # type: ignore[no-untyped-def]
+#: eq. (S5): the simulated chain's chords sag toward the partner strand, so that two
+#: interwound b-polygons with their vertices at radius r come as close as
+#: 2 r - CHORD_GAMMA b^2 cos^2(alpha) / r (the segment-segment distance of the simulator's
+#: hard core).  A number of the geometry, not a constant: the exact closest approach of the
+#: polygons averaged over the registry of the two strands' vertices (the strands slide: it
+#: costs ~0.01 kT per correlation length), 0.232-0.235 over the superhelices of 0.4-5 pN at
+#: b = 3 nm (scripts/chord_hard_core.py, tests/test_chord_hard_core.py; docs/domains-history.md,
+#: finding 26)
+CHORD_GAMMA = 0.233
+
+
+def superhelix_spline(tau_max: float, Kb: float, kT: float, d: float, c: float,
+                      b: float = 0.0):  # type: ignore[no-untyped-def]
     """Cubic Hermite interpolant of f_p(tau) on [0, >= tau_max] with slope -2 pi w_p (exact
     envelope derivative), plus linear interpolants of the radius and the pitch angle; the
-    nodes are k SUPERHELIX_STEP_KT kT, k = 0..ceil(tau_max / step), independent of F."""
+    nodes are k SUPERHELIX_STEP_KT kT, k = 0..ceil(tau_max / step), independent of F
+    (b: the strands' segment length, superhelix())."""
     step = SUPERHELIX_STEP_KT * kT
-    return _superhelix_nodes(max(math.ceil(tau_max / step), 3) + 1, step, Kb, kT, d, c)
+    return _superhelix_nodes(max(math.ceil(tau_max / step), 3) + 1, step, Kb, kT, d, c, b)
 
 
 @lru_cache(maxsize=256)
-def _superhelix_nodes(count: int, step: float, Kb: float, kT: float, d: float, c: float):  # type: ignore[no-untyped-def]
+def _superhelix_nodes(count: int, step: float, Kb: float, kT: float, d: float, c: float,
+                      b: float = 0.0):  # type: ignore[no-untyped-def]
     nodes = step * np.arange(count)
-    f, w, r, al = superhelix(nodes, Kb, kT, d, c)
+    f, w, r, al = superhelix(nodes, Kb, kT, d, c, b)
     return CubicHermite(nodes, f, -TWO_PI * w), nodes, r, al
 
 
@@ -341,32 +371,97 @@ def _best_alpha(rr: np.ndarray, tt: np.ndarray, Kb: float) -> np.ndarray:
     return np.arctan(t)
 
 
+def chord_turn(rr: np.ndarray, aa: np.ndarray, b: float) -> np.ndarray:
+    """The helix angle Delta that a chord of length b spans on the helix of radius rr and
+    pitch angle aa: 2 r^2 (1 - cos Delta) + r^2 tan^2(alpha) Delta^2 = b^2 (Newton from the
+    arc's b cos(alpha) / r, below the root; 6 steps, converged to 1e-15 at b cos / r < 1.5)."""
+    t2 = np.tan(aa) ** 2
+    x = b * np.cos(aa) / rr
+    for _ in range(6):
+        g = 2.0 * rr**2 * (1.0 - np.cos(x)) + rr**2 * t2 * x * x - b * b
+        x = x - g / (2.0 * rr**2 * (np.sin(x) + t2 * x))
+    return x
+
+
+def polygon_writhe_factor(rr: np.ndarray, aa: np.ndarray, b: float) -> np.ndarray:
+    """Eq. (S7): the writhe per length of two interwound b-polygons with their vertices on
+    the helices, over the continuum's sin(2 alpha) / (4 pi r): 1 + (b kappa)^2 / 6, kappa =
+    cos^2(alpha) / r the helix's curvature (the polygons' Gauss sum, scripts/chord_hard_core.py
+    --writhe: 1.0077, 1.0134, 1.0020 at the superhelices of 2, 4, 0.4 pN and b = 3 nm,
+    against 1.0078, 1.0135, 1.0020)."""
+    return 1.0 + (b * np.cos(aa) ** 2 / rr) ** 2 / 6.0
+
+
 def _superhelix_energy(rr: np.ndarray, aa: np.ndarray, gg: np.ndarray, tt: np.ndarray,
-                       Kb: float, conf: float) -> np.ndarray:
-    """f(r, alpha) of superhelix() at gap gg = 2 r - d (conf = c kT / A^(1/3), pN nm^(2/3))."""
-    return (Kb * np.cos(aa) ** 4 / (2.0 * rr**2) + conf / gg ** (2.0 / 3.0)
-            - tt * np.sin(2.0 * aa) / (2.0 * rr))
+                       Kb: float, conf: float, b: float = 0.0,
+                       kappa: float = 0.0) -> np.ndarray:
+    """f(r, alpha) of superhelix() at gap gg = 2 r - d (conf = c kT / A^(1/3), pN nm^(2/3));
+    with b > 0 the b-polygon's (eqs. S5-S7; kappa the joints' stiffness, pN nm)."""
+    if b == 0.0:
+        return (Kb * np.cos(aa) ** 4 / (2.0 * rr**2) + conf / gg ** (2.0 / 3.0)
+                - tt * np.sin(2.0 * aa) / (2.0 * rr))
+    geff = gg - CHORD_GAMMA * b * b * np.cos(aa) ** 2 / rr          # eq. (S5)
+    ok = geff > 0.0
+    odijk = np.where(ok, conf / np.where(ok, geff, 1.0) ** (2.0 / 3.0), 1e6)
+    bend = kappa * 2.0 * rr**2 * (1.0 - np.cos(chord_turn(rr, aa, b))) ** 2 / b**3  # (S6)
+    return (bend + odijk
+            - tt * np.sin(2.0 * aa) / (2.0 * rr) * polygon_writhe_factor(rr, aa, b))  # (S7)
+
+
+def _alpha(rr: np.ndarray, gg: np.ndarray, tt: np.ndarray, Kb: float, conf: float,
+           b: float, kappa: float) -> np.ndarray:
+    """The minimising pitch angle: the quartic's root (_best_alpha) for the continuum; for
+    the b-polygon (whose gap and writhe depend on alpha too) 4 Newton steps on d f / d alpha
+    from it by central differences (step 1e-5 rad), so that w = -(1/2 pi) d f_p / d tau
+    stays the envelope's."""
+    aa = _best_alpha(rr, tt, Kb)
+    if b == 0.0:
+        return aa
+    h = 1e-5
+    for _ in range(4):
+        fm, f0, fp = (_superhelix_energy(rr, aa + e, gg, tt, Kb, conf, b, kappa)
+                      for e in (-h, 0.0, h))
+        den = fm - 2.0 * f0 + fp
+        aa = aa - np.where(den > 0, 0.5 * h * (fp - fm) / np.where(den > 0, den, 1.0), 0.0)
+    return aa
+
+
+def _joint_stiffness(Kb: float, kT: float, b: float) -> float:
+    """The simulator's joint stiffness kappa (pN nm) for segment b: the matched form, whose
+    persistence length is Kb / kT (simulation.model, BENDING_FORMS); 0 for the continuum."""
+    if b == 0.0:
+        return 0.0
+    from ..loop_weight import matched_kappa
+
+    return matched_kappa(Kb / kT, b) * kT
 
 
 def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
-               confinement: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+               confinement: float, segment_length: float = 0.0
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Minimised superhelix free energy per length f_p (pN) at torque tau (pN nm), vectorised.
 
     f(r, alpha) = Kb cos^4(alpha)/(2 r^2) + c kT / (A^(1/3) (2r - d)^(2/3)) - tau sin(2 alpha)/(2 r),
     A = Kb / kT; the writhe per length of the two interwound strands is sin(2 alpha)/(4 pi r)
     turns/nm (Purohit eqs. 14-15: Wr = 2 m sin(alpha), length 4 pi m r sec(alpha)), alpha the
     angle between the strand and the plane normal to the superhelix axis, r the radius.
-    Returns (f_p, w_p = sin(2 alpha*)/(4 pi r*) = -(1/2pi) df_p/dtau, r*, alpha*).
+    With segment_length b > 0, the simulated chain's superhelix, two b-polygons with their
+    vertices on the helices (eqs. S5-S7, docs/models.md): the Odijk gap less the chords' sag
+    CHORD_GAMMA b^2 cos^2(alpha) / r, the joints' bending kappa (1 - cos theta) / b with the
+    simulator's matched kappa, and the polygons' writhe, polygon_writhe_factor times the
+    continuum's.  Returns (f_p, w_p = -(1/2pi) df_p/dtau, r* (of the vertices), alpha*).
     """
     tau = np.asarray(tau, float)
+    b = float(segment_length)
     A = Kb / kT
     conf = confinement * kT / A ** (1.0 / 3.0)
+    kappa = _joint_stiffness(Kb, kT, b)
     gap = np.geomspace(2e-3, 80.0, N_GAP)  # 2 r - d, nm
     r = (gap + diameter)[None, :] / 2.0
     t = tau[:, None]
 
-    al = _best_alpha(r, t, Kb)
-    f = _superhelix_energy(r, al, gap[None, :], t, Kb, conf)
+    al = _alpha(r, gap[None, :], t, Kb, conf, b, kappa)
+    f = _superhelix_energy(r, al, gap[None, :], t, Kb, conf, b, kappa)
     k_min = np.argmin(f, axis=1)
     k = np.clip(k_min, 1, gap.size - 2)
     # parabolic refinement in ln(gap)
@@ -385,8 +480,9 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
     for _ in range(NEWTON_SUPERHELIX):
         gg = np.exp(xs[None, :] + np.array([-h, 0.0, h])[:, None])  # the three gaps at once
         rr = (gg + diameter) / 2.0
-        fs = _superhelix_energy(rr, _best_alpha(rr, tau[None, :], Kb), gg, tau[None, :], Kb,
-                                conf)
+        tt = tau[None, :]
+        fs = _superhelix_energy(rr, _alpha(rr, gg, tt, Kb, conf, b, kappa), gg, tt, Kb,
+                                conf, b, kappa)
         den = fs[0] - 2.0 * fs[1] + fs[2]
         step = np.where(den > 0, 0.5 * (fs[0] - fs[2]) / np.where(den > 0, den, 1.0), 0.0)
         xs = np.clip(xs + np.clip(step * h, -dx, dx), x[0], x[-1])
@@ -397,9 +493,11 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
     xs = np.where(edge, x[k_min], xs)
     g_best = np.exp(xs)
     r_best = (g_best + diameter) / 2.0
-    a_best = _best_alpha(r_best, tau, Kb)
-    f_best = _superhelix_energy(r_best, a_best, g_best, tau, Kb, conf)
+    a_best = _alpha(r_best, g_best, tau, Kb, conf, b, kappa)
+    f_best = _superhelix_energy(r_best, a_best, g_best, tau, Kb, conf, b, kappa)
     w = np.sin(2.0 * a_best) / (2.0 * TWO_PI * r_best)
+    if b > 0.0:
+        w = w * polygon_writhe_factor(r_best, a_best, b)
     return f_best, w, r_best, a_best
 
 
@@ -537,7 +635,8 @@ DETECT_MAX_VERTICES = 60
 
 
 def superhelix_fluctuation(tau: np.ndarray, radius: np.ndarray, Kb: float, kT: float,
-                           diameter: float, confinement: float) -> np.ndarray:
+                           diameter: float, confinement: float,
+                           segment_length: float = 0.0) -> np.ndarray:
     """rms fluctuation (nm) of the strands' separation x = 2r about the superhelix's 2r*.
 
     The superhelix of superhelix() is the minimum of f(x) = min_alpha f(r = x/2, alpha) at
@@ -558,11 +657,14 @@ def superhelix_fluctuation(tau: np.ndarray, radius: np.ndarray, Kb: float, kT: f
     tau = np.asarray(tau, float)
     x0 = 2.0 * np.asarray(radius, float)
     conf = confinement * kT / (Kb / kT) ** (1.0 / 3.0)
+    b = float(segment_length)
+    kappa = _joint_stiffness(Kb, kT, b)
     h = 1e-3 * x0
 
     def f(x: np.ndarray) -> np.ndarray:
-        r = x / 2.0
-        return _superhelix_energy(r, _best_alpha(r, tau, Kb), x - diameter, tau, Kb, conf)
+        r, g = x / 2.0, x - diameter
+        return _superhelix_energy(r, _alpha(r, g, tau, Kb, conf, b, kappa), g, tau, Kb,
+                                  conf, b, kappa)
 
     fxx = (f(x0 + h) - 2.0 * f(x0) + f(x0 - h)) / (h * h)
     k = 2.0 * np.maximum(fxx, 1e-12)
@@ -756,6 +858,13 @@ class DomainParams:
     segment_length: float = 0.0  # nm; > 0: the stretched part is the simulator's discrete chain
     neck: bool = False  # eq. (D4): each domain's neck contact, weight F l0^2 / (kT lambda)
     end_loop: str = "instanton"  # eq. (D7): the end loop's weight (END_LOOPS)
+    superhelix: str = "polygon"  # eqs. (S5)-(S7) at segment_length > 0 (SUPERHELICES)
+
+    @property
+    def superhelix_segment(self) -> float:
+        """The strands' segment length of the superhelix: segment_length with the polygons
+        of eqs. (S5)-(S7), 0 (the continuum's) with superhelix "continuum"."""
+        return self.segment_length if self.superhelix == "polygon" else 0.0
 
     @property
     def kT(self) -> float:
@@ -813,7 +922,7 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
     # only: before, G lacked it and ext - (-dG/dF) was kT/2F, 1 nm at 2 pN)
     g_end0 = -0.5 * kT * math.log(Kb * F / (kT * kT))
     spl, nodes, r_nodes, a_nodes = superhelix_spline(float(tau_max), Kb, kT, p.diameter,
-                                                      p.confinement)
+                                                      p.confinement, p.superhelix_segment)
     f_p = spl(tau)
     w_p = -spl(tau, 1) / TWO_PI
     r_p = np.interp(tau, nodes, r_nodes)
@@ -823,7 +932,8 @@ def tables(p: DomainParams, tau_nodes: np.ndarray | None = None) -> dict[str, An
     if p.detector == "fluctuating" and tau_nodes is None:
         # eqs. (D5)-(D6): the superhelix a domain needs to be detected, at every node (not
         # for the force derivatives at fixed torques, tau_nodes given: _prepared)
-        sig = superhelix_fluctuation(tau, r_p, Kb, kT, p.diameter, p.confinement)
+        sig = superhelix_fluctuation(tau, r_p, Kb, kT, p.diameter, p.confinement,
+                                     p.superhelix_segment)
         thr = fluctuating_threshold(r_p, a_p, sig, ell, p.diameter)
         thr = np.where(np.isfinite(thr), thr, 1e9)   # never detected (interpolable)
     else:
@@ -1401,14 +1511,16 @@ class Domains(Model):
                   "'fluctuating', the default: eq. D6; 'superhelix': >= 12 nm); 0: every "
                   "domain counts; a definition of the observable, not a fitted constant"),
         ParamSpec("segment_length", 0.0, "nm", 0.0, 10.0,
-                  "0: the stretched part is the continuum (DNA); b > 0: the simulator's "
-                  "discrete chain of segment b (its exact transfer matrix; b / (Kb/kT) in "
-                  "[0.04, 0.1], e.g. 3 nm at Kb = 205), as for comparisons with "
-                  "plectoneme simulate"),
+                  "0: the stretched part and the superhelix are the continuum's (DNA); "
+                  "b > 0: the simulator's discrete chain of segment b (the stretched part's "
+                  "exact transfer matrix, the superhelix of two b-polygons, eqs. S5-S7; "
+                  "b / (Kb/kT) in [0.04, 0.1], e.g. 3 nm at Kb = 205), as for comparisons "
+                  "with plectoneme simulate"),
     )
 
     def __init__(self, stretched: str = "exact", detector: str = "fluctuating",
-                 neck: bool | None = None, end_loop: str = "instanton"):
+                 neck: bool | None = None, end_loop: str = "instanton",
+                 superhelix: str = "polygon"):
         if stretched not in STRETCHED:
             raise ParameterError(f"stretched must be one of {', '.join(STRETCHED)}, "
                                  f"got {stretched!r}")
@@ -1418,17 +1530,24 @@ class Domains(Model):
         if end_loop not in END_LOOPS:
             raise ParameterError(f"end_loop must be one of {', '.join(END_LOOPS)}, "
                                  f"got {end_loop!r}")
+        if superhelix not in SUPERHELICES:
+            raise ParameterError(f"superhelix must be one of {', '.join(SUPERHELICES)}, "
+                                 f"got {superhelix!r}")
         if neck is None:  # each end loop with the neck of its calibration
             neck = end_loop == "scaling"
         if neck not in NECKS or not isinstance(neck, bool):
             raise ParameterError(f"neck must be True or False, got {neck!r}")
         self.options: dict[str, Any] = {"stretched": stretched, "detector": detector,
-                                        "neck": neck, "end_loop": end_loop}
+                                        "neck": neck, "end_loop": end_loop,
+                                        "superhelix": superhelix}
         # each end loop's own calibrated constants are its specs' defaults (every caller,
         # the fit included, reads the defaults from the specs)
         own = (INSTANTON_CONSTANTS[neck] if end_loop == "instanton" else
                {"confinement": SCALING_CONFINEMENT,
                 "loop_free_energy": SCALING_LOOP_FREE_ENERGY_KT})
+        if superhelix == "continuum":  # the model before eqs. (S5)-(S7), its calibration
+            own = CONTINUUM_SUPERHELIX_CONSTANTS[(end_loop, neck if end_loop == "instanton"
+                                                  else True)]
         self.specs = tuple(replace(sp, default=own[sp.name]) if sp.name in own else sp
                            for sp in self.specs)
 
@@ -1477,7 +1596,7 @@ class Domains(Model):
                             p["confinement"], p["loop_free_energy"],
                             p["detect_min_contour"], self.options["stretched"],
                             self.options["detector"], b, self.options["neck"],
-                            self.options["end_loop"])
+                            self.options["end_loop"], self.options["superhelix"])
 
     def solve(self, force: float, turns: Sequence[float] | np.ndarray,
               params: Mapping[str, object] | None = None,
