@@ -215,3 +215,10 @@ plectoneme simulate --force 3 --length 1500 --turns 16 16.25 16.5 16.75 17 17.25
 # transition (6e6 + 1e6 moves before) again at 2x the moves and 4x the equilibration on
 # its 5 points around the crossing (seed 2029)
 plectoneme simulate --force 2 --length 1500 --turns 12.75 13 13.25 13.5 13.75 --steps 12000000 --equilibrate 4000000 --chains 4 --seed 2029 --workers 2 --no-progress --out $RUNS/F2_L1500_transition_long > $RUNS/F2_L1500_transition_long.log 2>&1
+# F2_L1500_plateau (ninth session of 2026-12-24, 22:47 UTC on, both cores): the 2 pN,
+# 1500-nm post-buckling points (the main ladder's, 3e6 moves after 8e5, several flagged,
+# and the transition ladder's at 14, 14.5, 15 turns, 6e6 after 1e6; the slope of the
+# eighth session, -36.0 +- 1.0 nm/turn, passed or missed by a window edge) again with
+# 6e6 moves after 2e6 over the whole slope and plateau window, buckling + 1 to + 6 turns
+# (seed 2030); a "_plateau" ladder wins the turns it shares with the others (collect.py)
+plectoneme simulate --force 2 --length 1500 --turns 14 14.25 14.5 15 15.5 16 16.5 17 17.5 18 18.5 19 19.5 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2030 --workers 2 --no-progress --out $RUNS/F2_L1500_plateau > $RUNS/F2_L1500_plateau.log 2>&1
