@@ -38,7 +38,7 @@ superhelix, so it is not held: the strands slide), which gives the effective har
 continuum's sin(2 alpha) / (4 pi r) (the Gauss double sum of the simulator's own
 segment-pair solid angle, ``simulation.kernels._omega_seg``, over an infinite periodic
 plectoneme: the segments of one period of strand 1 against all the others within +-14
-periods), and the law the model uses for it (domains.polygon_writhe_factor, eq. S7),
+periods), and the law the model uses for it (domains.polygon_writhe_factor, eq. P3),
 1 + (b kappa)^2 / 6 with kappa = cos^2(alpha) / r.
 
 docs/domains-history.md, finding 26.
@@ -139,14 +139,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--segment", type=float, default=3.0, help="segment length b, nm")
     ap.add_argument("--json", help="write the table here")
     ap.add_argument("--writhe", action="store_true",
-                    help="also the polygons' writhe per length over the continuum's (eq. S7)")
+                    help="also the polygons' writhe per length over the continuum's (eq. P3)")
     a = ap.parse_args(argv)
     if not 0 < a.segment <= 5:
         ap.error(f"--segment must lie in (0, 5] nm, got {a.segment}")
     kT = KB_PN_NM_PER_K * T
     rows = []
     print(f"b = {a.segment:g} nm, d = {DIAMETER:g} nm; the model's superhelix of b-polygons "
-          f"(eqs. S5-S7) at each plateau torque (confinement {D.DEFAULT_CONFINEMENT:g})")
+          f"(eqs. P1-P3) at each plateau torque (confinement {D.DEFAULT_CONFINEMENT:g})")
     print("| F (pN) | tau (pN nm) | 2r (nm) | alpha (deg) | s (nm) | delta/s facing | "
           "delta/s staggered | <delta> (nm) | gamma | <delta> / (2r - d) |")
     print("|---|---|---|---|---|---|---|---|---|---|")

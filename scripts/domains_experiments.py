@@ -432,7 +432,7 @@ def use_chord(gamma: float, b: float, slit: bool = False, polygon: bool = False)
         kap = matched_kappa(205.0 / kT300, b) * kT300  # pN nm (Kb 205, 300 K: the reference)
 
     def chord_raw(rr, aa, gg, tt, Kb, conf, *_):  # type: ignore[no-untyped-def]
-        # (the model's own b and kappa arguments, eqs. S5-S7, are ignored: this is the
+        # (the model's own b and kappa arguments, eqs. P1-P3, are ignored: this is the
         # experiment on the continuum's superhelix that led to them)
         geff = gg - gamma * b * b * np.cos(aa) ** 2 / rr
         ok = geff > 0.0

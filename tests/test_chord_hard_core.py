@@ -63,7 +63,7 @@ def test_cli_rejects_bad_segment() -> None:
 
 
 def test_polygon_writhe_law() -> None:
-    # eq. (S7): the polygons' writhe per length over the continuum's is 1 + (b kappa)^2 / 6
+    # eq. (P3): the polygons' writhe per length over the continuum's is 1 + (b kappa)^2 / 6
     # (domains.polygon_writhe_factor), from the simulator's own pair solid angle; a fine
     # polygon is the continuum
     import numpy as np

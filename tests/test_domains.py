@@ -449,7 +449,7 @@ def test_neck_option():
     # table's spline in m of the second session of 2026-12-18 moved them by < 0.01 turns
     # and 0.3 nm), and as the stretched part on the whole sphere with the nearer pole's
     # writhe (2026-12-24, finding 14) moved them, by +0.017 turns and -0.95 nm: 7.21, 52.35
-    # (with the continuum's superhelix, as then: the polygons of eqs. S5-S7 came after)
+    # (with the continuum's superhelix, as then: the polygons of eqs. P1-P3 came after)
     s = get_model("domains", end_loop="scaling", neck=False, superhelix="continuum").curve(
         2.0, np.arange(0.0, 22.0, 0.05),
         {"segment_length": 3.0, "confinement": 0.580, "loop_free_energy": -1.54}).transition()
@@ -565,7 +565,7 @@ def test_domains_the_detector_cannot_see_are_reported():
 
 
 def test_polygon_superhelix():
-    """Eqs. (S5)-(S7): the simulated chain's superhelix (segment_length b > 0) is two
+    """Eqs. (P1)-(P3): the simulated chain's superhelix (segment_length b > 0) is two
     b-polygons; at b = 0 it is the continuum's exactly, and the option superhelix
     "continuum" gives the discrete chain's stretched part with the continuum's superhelix
     (the model before the ninth session of 2026-12-24, with its own constants)."""

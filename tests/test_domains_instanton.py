@@ -254,7 +254,7 @@ def test_curl_state_is_half_the_chains_gaussian_weight(monkeypatch):
 
 def test_command_line_superhelix():
     # plectoneme curve --superhelix continuum: the simulated chain's stretched part with the
-    # continuum's superhelix and that model's own constants (the model before eqs. S5-S7),
+    # continuum's superhelix and that model's own constants (the model before eqs. P1-P3),
     # recorded in the JSON's parameters; the default is the polygons'; refused elsewhere
     import json
     import subprocess

@@ -455,7 +455,7 @@ def purohit_options(args: argparse.Namespace, model_name: str,
 #: (the default, without the neck term) or the scaling one (with it), each with its own
 #: calibrated constants
 END_LOOP_CHOICES: tuple[str, ...] = ("instanton", "scaling")
-#: the simulated chain's superhelix (with --segment-length > 0; eqs. S5-S7): the polygons'
+#: the simulated chain's superhelix (with --segment-length > 0; eqs. P1-P3): the polygons'
 #: (default) or the continuum's (the model before the ninth session of 2026-12-24)
 SUPERHELIX_CHOICES: tuple[str, ...] = ("polygon", "continuum")
 
@@ -473,7 +473,7 @@ def add_domains_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--superhelix", dest="superhelix", choices=list(SUPERHELIX_CHOICES),
                    default=None,
                    help="domains only, with --segment-length > 0 (the simulated chain): its "
-                        "superhelix of b-polygons, 'polygon' (eqs. S5-S7: the chords' sag in "
+                        "superhelix of b-polygons, 'polygon' (eqs. P1-P3: the chords' sag in "
                         "the hard core, the joints' bending, the polygons' writhe), or the "
                         "continuum's, 'continuum' (the model before the ninth session of "
                         "2026-12-24, with its own calibrated constants); at segment length 0 "

@@ -217,12 +217,12 @@ END_LOOPS = ("scaling", "instanton")
 #: once on the simulation at 2 pN, 750 nm like the defaults (docs/models.md, "The end loop
 #: from the chain"); they are that option's defaults
 #: (0.571, +0.44 kT and 0.554, -2.47 kT before the ninth session of 2026-12-24, when the
-#: calibration's model of the simulated chain had the continuum's superhelix, not eqs. S5-S7)
+#: calibration's model of the simulated chain had the continuum's superhelix, not eqs. P1-P3)
 INSTANTON_CONSTANTS = {False: {"confinement": 0.550, "loop_free_energy": 0.40},
                        True: {"confinement": 0.533, "loop_free_energy": -2.52}}
 #: the superhelix of the simulated chain (segment_length b > 0): "polygon", two b-polygons
 #: with the chords' sag in the hard core, the joints' bending and the polygons' writhe (eqs.
-#: S5-S7, the default since the ninth session of 2026-12-24, finding 26); "continuum", the
+#: P1-P3, the default since the ninth session of 2026-12-24, finding 26); "continuum", the
 #: continuum's superhelix with the discrete chain's stretched part only (the model before
 #: it).  At segment_length 0 (DNA) the two are the same.
 SUPERHELICES = ("polygon", "continuum")
@@ -326,7 +326,7 @@ NEWTON_SUPERHELIX = 3
 N_GAP = 45
 
 
-#: eq. (S5): the simulated chain's chords sag toward the partner strand, so that two
+#: eq. (P1): the simulated chain's chords sag toward the partner strand, so that two
 #: interwound b-polygons with their vertices at radius r come as close as
 #: 2 r - CHORD_GAMMA b^2 cos^2(alpha) / r (the segment-segment distance of the simulator's
 #: hard core).  A number of the geometry, not a constant: the exact closest approach of the
@@ -384,7 +384,7 @@ def chord_turn(rr: np.ndarray, aa: np.ndarray, b: float) -> np.ndarray:
 
 
 def polygon_writhe_factor(rr: np.ndarray, aa: np.ndarray, b: float) -> np.ndarray:
-    """Eq. (S7): the writhe per length of two interwound b-polygons with their vertices on
+    """Eq. (P3): the writhe per length of two interwound b-polygons with their vertices on
     the helices, over the continuum's sin(2 alpha) / (4 pi r): 1 + (b kappa)^2 / 6, kappa =
     cos^2(alpha) / r the helix's curvature (the polygons' Gauss sum, scripts/chord_hard_core.py
     --writhe: 1.0077, 1.0134, 1.0020 at the superhelices of 2, 4, 0.4 pN and b = 3 nm,
@@ -396,16 +396,16 @@ def _superhelix_energy(rr: np.ndarray, aa: np.ndarray, gg: np.ndarray, tt: np.nd
                        Kb: float, conf: float, b: float = 0.0,
                        kappa: float = 0.0) -> np.ndarray:
     """f(r, alpha) of superhelix() at gap gg = 2 r - d (conf = c kT / A^(1/3), pN nm^(2/3));
-    with b > 0 the b-polygon's (eqs. S5-S7; kappa the joints' stiffness, pN nm)."""
+    with b > 0 the b-polygon's (eqs. P1-P3; kappa the joints' stiffness, pN nm)."""
     if b == 0.0:
         return (Kb * np.cos(aa) ** 4 / (2.0 * rr**2) + conf / gg ** (2.0 / 3.0)
                 - tt * np.sin(2.0 * aa) / (2.0 * rr))
-    geff = gg - CHORD_GAMMA * b * b * np.cos(aa) ** 2 / rr          # eq. (S5)
+    geff = gg - CHORD_GAMMA * b * b * np.cos(aa) ** 2 / rr          # eq. (P1)
     ok = geff > 0.0
     odijk = np.where(ok, conf / np.where(ok, geff, 1.0) ** (2.0 / 3.0), 1e6)
-    bend = kappa * 2.0 * rr**2 * (1.0 - np.cos(chord_turn(rr, aa, b))) ** 2 / b**3  # (S6)
+    bend = kappa * 2.0 * rr**2 * (1.0 - np.cos(chord_turn(rr, aa, b))) ** 2 / b**3  # (P2)
     return (bend + odijk
-            - tt * np.sin(2.0 * aa) / (2.0 * rr) * polygon_writhe_factor(rr, aa, b))  # (S7)
+            - tt * np.sin(2.0 * aa) / (2.0 * rr) * polygon_writhe_factor(rr, aa, b))  # (P3)
 
 
 def _alpha(rr: np.ndarray, gg: np.ndarray, tt: np.ndarray, Kb: float, conf: float,
@@ -446,7 +446,7 @@ def superhelix(tau: np.ndarray, Kb: float, kT: float, diameter: float,
     turns/nm (Purohit eqs. 14-15: Wr = 2 m sin(alpha), length 4 pi m r sec(alpha)), alpha the
     angle between the strand and the plane normal to the superhelix axis, r the radius.
     With segment_length b > 0, the simulated chain's superhelix, two b-polygons with their
-    vertices on the helices (eqs. S5-S7, docs/models.md): the Odijk gap less the chords' sag
+    vertices on the helices (eqs. P1-P3, docs/models.md): the Odijk gap less the chords' sag
     CHORD_GAMMA b^2 cos^2(alpha) / r, the joints' bending kappa (1 - cos theta) / b with the
     simulator's matched kappa, and the polygons' writhe, polygon_writhe_factor times the
     continuum's.  Returns (f_p, w_p = -(1/2pi) df_p/dtau, r* (of the vertices), alpha*).
@@ -858,12 +858,12 @@ class DomainParams:
     segment_length: float = 0.0  # nm; > 0: the stretched part is the simulator's discrete chain
     neck: bool = False  # eq. (D4): each domain's neck contact, weight F l0^2 / (kT lambda)
     end_loop: str = "instanton"  # eq. (D7): the end loop's weight (END_LOOPS)
-    superhelix: str = "polygon"  # eqs. (S5)-(S7) at segment_length > 0 (SUPERHELICES)
+    superhelix: str = "polygon"  # eqs. (P1)-(P3) at segment_length > 0 (SUPERHELICES)
 
     @property
     def superhelix_segment(self) -> float:
         """The strands' segment length of the superhelix: segment_length with the polygons
-        of eqs. (S5)-(S7), 0 (the continuum's) with superhelix "continuum"."""
+        of eqs. (P1)-(P3), 0 (the continuum's) with superhelix "continuum"."""
         return self.segment_length if self.superhelix == "polygon" else 0.0
 
     @property
@@ -1513,7 +1513,7 @@ class Domains(Model):
         ParamSpec("segment_length", 0.0, "nm", 0.0, 10.0,
                   "0: the stretched part and the superhelix are the continuum's (DNA); "
                   "b > 0: the simulator's discrete chain of segment b (the stretched part's "
-                  "exact transfer matrix, the superhelix of two b-polygons, eqs. S5-S7; "
+                  "exact transfer matrix, the superhelix of two b-polygons, eqs. P1-P3; "
                   "b / (Kb/kT) in [0.04, 0.1], e.g. 3 nm at Kb = 205), as for comparisons "
                   "with plectoneme simulate"),
     )
@@ -1545,7 +1545,7 @@ class Domains(Model):
         own = (INSTANTON_CONSTANTS[neck] if end_loop == "instanton" else
                {"confinement": SCALING_CONFINEMENT,
                 "loop_free_energy": SCALING_LOOP_FREE_ENERGY_KT})
-        if superhelix == "continuum":  # the model before eqs. (S5)-(S7), its calibration
+        if superhelix == "continuum":  # the model before eqs. (P1)-(P3), its calibration
             own = CONTINUUM_SUPERHELIX_CONSTANTS[(end_loop, neck if end_loop == "instanton"
                                                   else True)]
         self.specs = tuple(replace(sp, default=own[sp.name]) if sp.name in own else sp
