@@ -222,3 +222,7 @@ plectoneme simulate --force 2 --length 1500 --turns 12.75 13 13.25 13.5 13.75 --
 # 6e6 moves after 2e6 over the whole slope and plateau window, buckling + 1 to + 6 turns
 # (seed 2030); a "_plateau" ladder wins the turns it shares with the others (collect.py)
 plectoneme simulate --force 2 --length 1500 --turns 14 14.25 14.5 15 15.5 16 16.5 17 17.5 18 18.5 19 19.5 --steps 6000000 --equilibrate 2000000 --chains 4 --seed 2030 --workers 2 --no-progress --out $RUNS/F2_L1500_plateau > $RUNS/F2_L1500_plateau.log 2>&1
+# F0.4_L750_plateau_replica (the same session, 00:22 UTC on, both cores): an independent
+# replica of the 0.4 pN, 750-nm plateau window, not merged (scripts/replica_check.py;
+# docs/simulation.md 4.29)
+plectoneme simulate --force 0.4 --length 750 --turns 4.5 5 5.5 6 6.5 7 7.5 8 8.5 9 9.5 10 --steps 4000000 --equilibrate 1500000 --chains 4 --seed 2031 --workers 2 --no-progress --out $RUNS/F0.4_L750_plateau_replica > $RUNS/F0.4_L750_plateau_replica.log 2>&1
