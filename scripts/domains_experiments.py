@@ -397,33 +397,14 @@ def slit_ratio(b: float):  # type: ignore[no-untyped-def]
     return ln_ratio
 
 
-def chord_turn(rr: np.ndarray, aa: np.ndarray, b: float) -> np.ndarray:
-    """The helix angle Delta a chord of length b spans on the helix of radius rr, pitch
-    angle aa: 2 r^2 (1 - cos Delta) + r^2 tan^2(alpha) Delta^2 = b^2 (Newton from the
-    arc's b cos(alpha) / r, which lies below the root)."""
-    t2 = np.tan(aa) ** 2
-    x = b * np.cos(aa) / rr
-    for _ in range(6):
-        g = 2 * rr**2 * (1 - np.cos(x)) + rr**2 * t2 * x * x - b * b
-        x = x - g / (2 * rr**2 * (np.sin(x) + t2 * x))
-    return x
-
-
-def polygon_writhe_factor(rr: np.ndarray, aa: np.ndarray, b: float) -> np.ndarray:
-    """Writhe per length of two interwound b-polygons with their vertices on the helices,
-    over the continuum's sin(2 alpha) / (4 pi r): 1 + (b kappa)^2 / 6, kappa = cos^2(alpha)
-    / r the helix curvature (the Gauss sum of scripts/chord_hard_core.py --writhe: 1.0077,
-    1.0134, 1.0020 at the superhelices of 2, 4, 0.4 pN, against 1.0078, 1.0135, 1.0020)."""
-    return 1.0 + (b * np.cos(aa) ** 2 / rr) ** 2 / 6.0
-
-
 def use_chord(gamma: float, b: float, slit: bool = False, polygon: bool = False) -> None:
     """The superhelix with the simulated chain's chord hard core (``chord``, finding 26): the
     Odijk gap 2 r - d - gamma b^2 cos^2(alpha) / r, alpha minimised with it; with ``slit``
     the Odijk term also times the discrete chain's slit ratio R(gap) (``slit_ratio``); with
     ``polygon`` the bending and writhe are the inscribed polygon's too: the joints'
     kappa_m kT (1 - cos theta) per b (the simulator's matched stiffness, 1 - cos theta =
-    2 r^2 (1 - cos Delta)^2 / b^2) and the writhe times polygon_writhe_factor."""
+    2 r^2 (1 - cos Delta)^2 / b^2, domains.chord_turn) and the writhe times
+    domains.polygon_writhe_factor (the model's eqs. P2-P3)."""
     ln_r = slit_ratio(b) if slit else None
     if polygon:
         from plectoneme.loop_weight import matched_kappa
@@ -441,8 +422,8 @@ def use_chord(gamma: float, b: float, slit: bool = False, polygon: bool = False)
         if ln_r is not None:
             odijk = odijk * np.exp(ln_r(gsafe))
         if polygon:
-            bend = kap * 2.0 * rr**2 * (1.0 - np.cos(chord_turn(rr, aa, b))) ** 2 / b**3
-            wr = np.sin(2.0 * aa) / (2.0 * rr) * polygon_writhe_factor(rr, aa, b)
+            bend = kap * 2.0 * rr**2 * (1.0 - np.cos(D.chord_turn(rr, aa, b))) ** 2 / b**3
+            wr = np.sin(2.0 * aa) / (2.0 * rr) * D.polygon_writhe_factor(rr, aa, b)
         else:
             bend = Kb * np.cos(aa) ** 4 / (2.0 * rr**2)
             wr = np.sin(2.0 * aa) / (2.0 * rr)
@@ -470,7 +451,7 @@ def use_chord(gamma: float, b: float, slit: bool = False, polygon: bool = False)
         conf = confinement * kT / (Kb / kT) ** (1.0 / 3.0)
         al = chord_alpha(r, al, 2.0 * r - diameter, np.asarray(tau, float), Kb, conf)
         w = np.sin(2.0 * al) / (4.0 * np.pi * r)
-        return f, w * polygon_writhe_factor(r, al, b) if polygon else w, r, al
+        return f, w * D.polygon_writhe_factor(r, al, b) if polygon else w, r, al
 
     D._superhelix_energy = chord_energy
     D.superhelix = chord_superhelix
@@ -650,6 +631,26 @@ def needed_costs(data: Path, neck: bool = True) -> list[str]:
     return out
 
 
+def recalibrated_validation(label: str, data: Path,
+                            start: tuple[float, float] | None = None) -> None:
+    """Recalibrate the two constants on DATA's 2 pN, 750 nm sweep with the model as patched
+    in this process, print them under ``label``, then the validation table of every
+    condition in DATA with its misses."""
+    from plectoneme.validation import count_misses, markdown_table, validate
+
+    table = C.read_table(data / "F2_L750_points.csv")
+    r = C.calibrate(table) if start is None else C.calibrate(table, start=start)
+    print(f"{label}: confinement {r['confinement']:.4f}, loop_free_energy "
+          f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = validate(data, domains_params={"confinement": r["confinement"],
+                                             "loop_free_energy": r["loop_free_energy_kT"]},
+                       models=[("domains", "domains", {})])
+    print(markdown_table(res))
+    print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
+
+
 def main(argv: list[str]) -> int:
     if argv and argv[0] == "needed":
         rest = [a for a in argv[1:] if a != "--no-neck"]
@@ -681,29 +682,16 @@ def main(argv: list[str]) -> int:
         print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
         return 0
     if argv and argv[0] == "curlshare" and len(argv) in (2, 3):
-        from plectoneme.validation import count_misses, markdown_table, validate
-
         D.CURL_SHARE = float(argv[1])
         D._prepared.cache_clear()
-        data = Path(argv[2]) if len(argv) > 2 else DOCS_DATA
-        r = C.calibrate(C.read_table(data / "F2_L750_points.csv"))
-        print(f"curlshare {argv[1]}: confinement {r['confinement']:.4f}, loop_free_energy "
-              f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            res = validate(data, domains_params={"confinement": r["confinement"],
-                                                 "loop_free_energy": r["loop_free_energy_kT"]},
-                           models=[("domains", "domains", {})])
-        print(markdown_table(res))
-        print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
+        recalibrated_validation(f"curlshare {argv[1]}",
+                                Path(argv[2]) if len(argv) > 2 else DOCS_DATA)
         return 0
     if argv and argv[0] == "fshift" and len(argv) in (2, 3):
         # the superhelix's free energy per length lowered by a constant DELTA_PN (pN) at
         # every torque (its writhe, -(1/2pi) df_p/dtau, unchanged): a test of a term that
         # favours the superhelix by the same amount per length at every force (the slow
         # radial mode's -0.04 pN of finding 19), recalibrated, with the validation table
-        from plectoneme.validation import count_misses, markdown_table, validate
-
         delta = float(argv[1])
         plain = D.superhelix
 
@@ -714,44 +702,21 @@ def main(argv: list[str]) -> int:
         D.superhelix = shifted
         D._superhelix_nodes.cache_clear()
         D._prepared.cache_clear()
-        data = Path(argv[2]) if len(argv) > 2 else DOCS_DATA
-        r = C.calibrate(C.read_table(data / "F2_L750_points.csv"))
-        print(f"fshift {argv[1]}: confinement {r['confinement']:.4f}, loop_free_energy "
-              f"{r['loop_free_energy_kT']:.3f} kT, chi2/dof {r['chi2_dof']:.2f}")
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            res = validate(data, domains_params={"confinement": r["confinement"],
-                                                 "loop_free_energy": r["loop_free_energy_kT"]},
-                           models=[("domains", "domains", {})])
-        print(markdown_table(res))
-        print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
+        recalibrated_validation(f"fshift {argv[1]}",
+                                Path(argv[2]) if len(argv) > 2 else DOCS_DATA)
         return 0
     if argv and argv[0] == "chord" and len([a for a in argv if a[:2] != "--"]) in (2, 3, 4):
-        from plectoneme.validation import count_misses, markdown_table, validate
-
         slit, polygon = "--slit" in argv, "--polygon" in argv
         argv = [a for a in argv if a not in ("--slit", "--polygon")]
         gamma = float(argv[1])
         b = float(argv[2]) if len(argv) > 2 else C.SIMULATION_SEGMENT_NM
-
         use_chord(gamma, b, slit, polygon)
-        D._superhelix_nodes.cache_clear()
-        D._prepared.cache_clear()
-        data = Path(argv[3]) if len(argv) > 3 else DOCS_DATA
         # the default start (lfe -5 kT) has domains so cheap that the chord's dearer
         # superhelix leaves points without a solution there: start near the default's
-        r = C.calibrate(C.read_table(data / "F2_L750_points.csv"), start=(0.53, 0.4))
-        print(f"chord {gamma:g} (b = {b:g} nm{', discrete slit law' if slit else ''}"
-              f"{', polygon bending and writhe' if polygon else ''}): confinement {r['confinement']:.4f}, "
-              f"loop_free_energy {r['loop_free_energy_kT']:.3f} kT, chi2/dof "
-              f"{r['chi2_dof']:.2f}")
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            res = validate(data, domains_params={"confinement": r["confinement"],
-                                                 "loop_free_energy": r["loop_free_energy_kT"]},
-                           models=[("domains", "domains", {})])
-        print(markdown_table(res))
-        print(f"Misses of domains outside the calibration condition: {count_misses(res)}")
+        recalibrated_validation(
+            f"chord {gamma:g} (b = {b:g} nm{', discrete slit law' if slit else ''}"
+            f"{', polygon bending and writhe' if polygon else ''})",
+            Path(argv[3]) if len(argv) > 3 else DOCS_DATA, start=(0.53, 0.4))
         return 0
     if argv and argv[0] == "family" and len(argv) == 3:
         for r in coyne_family(float(argv[1]), float(argv[2])):

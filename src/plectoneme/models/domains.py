@@ -72,7 +72,7 @@ import numpy as np
 from ..curves import HatCurve, slope_and_plateau
 from ..errors import ParameterError
 from ..interp import CubicHermite
-from ..loop_weight import loop_prefactor
+from ..loop_weight import loop_prefactor, matched_kappa
 from ..params import as_turns, check_positive, check_temperature
 from ..twisted_wlc import check_segment_length, max_torque, stretch_range, twist_part
 from ..units import KB_PN_NM_PER_K
@@ -431,8 +431,6 @@ def _joint_stiffness(Kb: float, kT: float, b: float) -> float:
     persistence length is Kb / kT (simulation.model, BENDING_FORMS); 0 for the continuum."""
     if b == 0.0:
         return 0.0
-    from ..loop_weight import matched_kappa
-
     return matched_kappa(Kb / kT, b) * kT
 
 
