@@ -795,3 +795,60 @@ def test_an_abbreviation_is_refused_with_the_full_name(capsys, argv, bad, full):
     assert rc == 2 and out == ""
     one_error_line(err, f"unrecognized arguments: {bad}", f"did you mean {full}",
                    "written in full")
+
+
+# ----------------------------------------------------------------- issue 11 outputs
+
+def test_curve_writes_the_ensemble_statistics_and_the_transition_summary(tmp_path, capsys):
+    """Issue 11, "Outputs": P(buckled), the mean number of domains and the extension's
+    standard deviation per point, the free energy, and the six transition quantities by
+    the code that summarises the simulation, in curve's CSV and JSON."""
+    from plectoneme.cli.curve import COLUMNS, STATISTICS
+    from plectoneme.curves import TRANSITION_QUANTITIES
+    from plectoneme.models import get_model
+
+    assert COLUMNS[:11] == ("force_pN", "turns", "extension_nm", "torque_pNnm", "state",
+                            "plectoneme_length_nm", "helix_turns", "z3_minus_1",
+                            "molecule_turns", "buckled", "model")  # the old order kept
+    assert COLUMNS[11:] == tuple(STATISTICS)
+    c = tmp_path / "c.csv"
+    rc, out, _ = run(capsys, "curve", "--model", "domains", "--force", "2", "--turns",
+                     "0:14:0.25", "--csv", c)
+    assert rc == 0 and "over buckling + 1 to + 6 turns" in out
+    with c.open() as fh:
+        rows = list(csv.DictReader(fh))
+    f = {k: np.array([float(r[k]) for r in rows]) for k in
+         ("turns", "extension_nm", "torque_pNnm", "free_energy_pNnm", "p_buckled",
+          "mean_domains", "extension_std_nm")}
+    p = f["p_buckled"]
+    assert p[0] == 0.0 and p[-1] > 0.99 and np.all(np.diff(p) > -1e-9)
+    assert np.all(f["extension_std_nm"] > 0) and np.all(f["mean_domains"] >= 0)
+    # the mixture of the two states is the mean extension
+    mixed = [(i, float(r["extension_buckled_nm"]), float(r["extension_unbuckled_nm"]))
+             for i, r in enumerate(rows) if 0.05 < p[i] < 0.95]
+    assert mixed
+    for i, eb, eu in mixed:
+        assert eu > eb
+        assert p[i] * eb + (1 - p[i]) * eu == pytest.approx(f["extension_nm"][i], rel=1e-9)
+    # dG/dturns = 2 pi torque (central differences, 0.25-turn grid)
+    dG = (f["free_energy_pNnm"][2:] - f["free_energy_pNnm"][:-2]) / 0.5
+    assert dG == pytest.approx(2 * np.pi * f["torque_pNnm"][1:-1], rel=0.01, abs=0.2)
+    rc, out, _ = run(capsys, "curve", "--model", "domains", "--force", "2", "--turns",
+                     "0:14:0.25", "--json")
+    j = json.loads(out)["curves"][0]
+    direct = get_model("domains").curve(2.0, np.arange(57) * 0.25, {}).transition()
+    assert set(j["transition"]) == set(TRANSITION_QUANTITIES)
+    for q in TRANSITION_QUANTITIES:
+        assert j["transition"][q] == pytest.approx(direct[q], rel=1e-12)
+    assert j["buckling_turns"] == pytest.approx(direct["buckling_turns"], rel=1e-12)
+    assert len(j["p_buckled"]) == 57
+    # a model without the ensemble: empty statistics, a free energy, the same columns
+    rc, out, _ = run(capsys, "curve", "--model", "marko2007", "--force", "2", "--turns",
+                     "0:14:1", "--csv", "-")
+    rows = list(csv.DictReader(io.StringIO(out)))
+    assert tuple(rows[0]) == COLUMNS
+    assert all(r["p_buckled"] == "" and r["free_energy_pNnm"] != "" for r in rows)
+    # a grid that ends inside the window says so
+    rc, out, _ = run(capsys, "curve", "--model", "domains", "--force", "2", "--turns",
+                     "0:11:0.25")
+    assert rc == 0 and "the window ends at" in out

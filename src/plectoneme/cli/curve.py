@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from .. import progress
+from ..curves import PLATEAU_WINDOW_TURNS
 from ..errors import PlectonemeWarning
 from ..models.base import ParamSpec
 from . import helpers as h
@@ -20,8 +21,22 @@ NAME = "curve"
 #: (quantities a model does not have are empty in CSV, null in JSON)
 COLUMNS: tuple[str, ...] = ("force_pN", "turns", "extension_nm", "torque_pNnm", "state",
                             "plectoneme_length_nm", "helix_turns", "z3_minus_1",
-                            "molecule_turns", "buckled", "model")
+                            "molecule_turns", "buckled", "model",
+                            "free_energy_pNnm", "p_buckled", "mean_domains",
+                            "extension_std_nm", "extension_buckled_nm",
+                            "extension_unbuckled_nm")
 ARRAYS: tuple[str, ...] = ("plectoneme_length_nm", "helix_turns", "z3_minus_1")
+#: per-point statistics after the columns above (issue 11, "Outputs"; since the session of
+#: 2026-12-25): the fixed-force, fixed-turns free energy G (pN nm, up to a constant per
+#: force; dG/dturns = 2 pi torque for every model but purohit2008, docs/models.md), and,
+#: for the models that compute them (domains), P(buckled) as the simulation's detector sees
+#: it, the mean number of detected domains, the standard deviation of the extension and
+#: each state's mean extension; columns named as in the simulation's results.csv
+STATISTICS: dict[str, str] = {"free_energy_pNnm": "free_energy", "p_buckled": "p_buckled",
+                              "mean_domains": "mean_domains",
+                              "extension_std_nm": "extension_std_nm",
+                              "extension_buckled_nm": "extension_buckled_nm",
+                              "extension_unbuckled_nm": "extension_unbuckled_nm"}
 PLOT_SUFFIXES: tuple[str, ...] = (".png", ".pdf", ".svg")
 _TRAP = ParamSpec("trap_stiffness", math.nan, "pN nm/rad", 1e-9, 1e6, "torsional trap stiffness")
 
@@ -114,11 +129,23 @@ def _array(c: Any, name: str) -> list[Any]:
     return [float(x) for x in arr]
 
 
+def transition(c: Any) -> dict[str, float]:
+    """The six transition quantities of issue 11 (``HatCurve.transition``, the code that
+    summarises the simulation: buckling where P(buckled) = 1/2, the jump between the two
+    states' mean extensions there, slope and plateau over buckling + 1 to + 6 turns, ext0,
+    the torque overshoot); NaN where the grid does not determine them."""
+    from ..curves import TRANSITION_QUANTITIES
+
+    s = c.transition()
+    return {q: float(s[q]) for q in TRANSITION_QUANTITIES}
+
+
 def rows(curves: list[Any]) -> list[dict[str, Any]]:
     """One row per (force, turns) point, with every column of :data:`COLUMNS`."""
     out = []
     for c in curves:
         extra = {name: _array(c, name) for name in (*ARRAYS, "molecule_turns")}
+        extra.update({col: _array(c, attr) for col, attr in STATISTICS.items()})
         buckled = c.buckled
         for i in range(len(c.turns)):
             state = c.state[i]
@@ -141,9 +168,12 @@ def curve_dict(c: Any, length: float) -> dict[str, Any]:
         d[name] = _array(c, name)
     if getattr(c, "molecule_turns", None) is not None:
         d["molecule_turns"] = [float(x) for x in c.molecule_turns]
+    for col, attr in STATISTICS.items():
+        d[col] = _array(c, attr)
     values, reasons = grid_summary(c, length)
     d.update(values)
     d["not_determined"] = reasons
+    d["transition"] = transition(c)
     return d
 
 
@@ -165,7 +195,20 @@ def summary_line(c: Any, length: float) -> str:
             ", ".join(missing[:-1]) + " and " + missing[-1]
         reasons = "; ".join(dict.fromkeys(why.values()))
         parts.append(f"{listed} not determined ({reasons})")
-    return f"F = {c.force:g} pN: {', '.join(parts)}"
+    line = f"F = {c.force:g} pN: {', '.join(parts)}"
+    s = transition(c)
+    if math.isfinite(s["post_buckling_slope_nm_per_turn"]):
+        line += ("\n  over buckling + 1 to + 6 turns (as the Monte Carlo is summarised): slope "
+                 f"{h.fmt(s['post_buckling_slope_nm_per_turn'])} nm/turn, plateau torque "
+                 f"{h.fmt(s['plateau_torque_pNnm'])} pN nm, torque overshoot "
+                 f"{h.fmt(s['torque_overshoot_pNnm'])} pN nm")
+        t = np.asarray(c.turns, float)
+        ok = t[np.isfinite(np.asarray(c.extension_nm, float))]
+        end = s["buckling_turns"] + PLATEAU_WINDOW_TURNS[1]
+        if ok.size and float(ok.max()) < end - 1e-9:
+            line += (f" (the window ends at {h.fmt(end)} turns, the grid's last point with a "
+                     f"solution at {h.fmt(float(ok.max()))})")
+    return line
 
 
 def plot_title(args: argparse.Namespace) -> str:
