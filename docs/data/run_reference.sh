@@ -226,8 +226,10 @@ plectoneme simulate --force 2 --length 1500 --turns 14 14.25 14.5 15 15.5 16 16.
 # replica of the 0.4 pN, 750-nm plateau window, not merged (scripts/replica_check.py;
 # docs/simulation.md 4.29)
 plectoneme simulate --force 0.4 --length 750 --turns 4.5 5 5.5 6 6.5 7 7.5 8 8.5 9 9.5 10 --steps 4000000 --equilibrate 1500000 --chains 4 --seed 2031 --workers 2 --no-progress --out $RUNS/F0.4_L750_plateau_replica > $RUNS/F0.4_L750_plateau_replica.log 2>&1
-# F5_L750_transition_xxl (the session of 2026-12-25, 01:14 UTC on, both cores): the 5 pN
+# F5_L750_transition_xxl (the session of 2026-12-25, 01:29 UTC on, both cores): the 5 pN
 # transition, the domains model's one reference miss, measured again on the xl ladder's
-# 5 points with 8 chains and 1.7x the moves per chain (seed 2032); merged after the xl
-# ladder, so it wins its turns (docs/simulation.md 4.30; rule fixed before it finished)
-plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --steps 32000000 --equilibrate 4000000 --chains 8 --seed 2032 --workers 2 --no-progress --out $RUNS/F5_L750_transition_xxl > $RUNS/F5_L750_transition_xxl.log 2>&1
+# 5 points with 6 chains and 1.7x the moves per chain (seed 2032; first started at 01:14
+# with 8 chains and stopped before any chain finished: it would not have ended in the
+# session); merged after the xl ladder, so it wins its turns (docs/simulation.md 4.30;
+# rule fixed before it finished)
+plectoneme simulate --force 5 --length 750 --turns 11.5 11.75 12 12.25 12.5 --steps 32000000 --equilibrate 4000000 --chains 6 --seed 2032 --workers 2 --no-progress --out $RUNS/F5_L750_transition_xxl > $RUNS/F5_L750_transition_xxl.log 2>&1
