@@ -179,11 +179,11 @@ def test_fit_fix_list_then_data_file(tmp_path, capsys):
     d = simulate_hat_data("marko2007", [1.0, 2.0], np.linspace(0, 20, 25),
                           {"bend_modulus": 190.0}, noise_nm=2.0, seed=3)
     write_hat_data(d, tmp_path / "d.csv")
-    rc, out, _ = run(capsys, "fit", "--fix", "length=750", "temperature=300",
-                     tmp_path / "d.csv", "--json", "--no-progress")
+    rc, out, _ = run(capsys, "fit", "--model", "marko2007", "--fix", "length=750",
+                     "temperature=300", tmp_path / "d.csv", "--json", "--no-progress")
     assert rc == 0
     r = json.loads(out)
-    assert r["model"] == "marko2007"  # the default model (13.3)
+    assert r["model"] == "marko2007"  # the data's model
     assert r["fixed"]["length"]["value"] == 750.0 and r["fixed"]["temperature"]["value"] == 300.0
     rc, _, err = run(capsys, "fit", "--fix", "length=750")
     assert rc == 2 and "DATA.csv" in one_error_line(err)
@@ -203,8 +203,14 @@ def test_negative_numbers_in_scientific_form(capsys):
 
 # ----------------------------------------------------------------- 13.3 default model
 
-def test_default_model_is_marko2007_and_paper_one_flag_away(capsys):
-    rc, out, _ = run(capsys, "curve", "--force", "2", "--turns", "0:20:1", "--json")
+def test_default_model_is_domains_and_paper_one_flag_away(capsys):
+    # issue 11: domains is the default of curve and fit once it meets the accuracy bar
+    # (docs/models.md, "domains: validation"); marko2007 was the default before
+    rc, out, _ = run(capsys, "curve", "--force", "2", "--turns", "0:12:1", "--json")
+    assert rc == 0 and json.loads(out)["parameters"]["model"] == "domains"
+    assert "domains" in " ".join(subparsers()["fit"].format_help().split())
+    rc, out, _ = run(capsys, "curve", "--force", "2", "--turns", "0:12:1", "--json",
+                     "--model", "marko2007")
     assert rc == 0 and json.loads(out)["parameters"]["model"] == "marko2007"
     rc, out, _ = run(capsys, "curve", "--force", "2", "--turns", "0:20:1", "--json",
                      "--model", "purohit2008")
@@ -549,7 +555,7 @@ def test_scheduler_bogus_and_unreachable_one_line(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, needle", [
     (["curve", "--force", "1", "--turns", "0", "--closure", "constant-torque"],
-     "--closure applies to purohit2008 only, not marko2007"),
+     "--closure applies to purohit2008 only, not domains"),  # the default model
     (["curve", "--force", "1", "--turns", "0", "--model", "wlc", "--helix-energy", "printed"],
      "--helix-energy applies to purohit2008 only, not wlc"),
     (["curve", "--force", "1", "--turns", "0", "--model", "moroz-nelson", "--buckling",
@@ -645,10 +651,12 @@ def test_fit_ci_and_emcee_are_wired(tmp_path, capsys):
     d = simulate_hat_data("marko2007", [1.0, 2.0], np.linspace(0, 20, 25),
                           {"bend_modulus": 190.0}, noise_nm=2.0, seed=3)
     write_hat_data(d, tmp_path / "d.csv")
-    rc, out, _ = run(capsys, "fit", "--ci", tmp_path / "d.csv", "--json")  # --ci leaves the file
+    rc, out, _ = run(capsys, "fit", "--model", "marko2007", "--ci", tmp_path / "d.csv",
+                     "--json")  # --ci leaves the file
     ci = json.loads(out)["confidence_intervals"]
     assert rc == 0 and [r["sigma"] for r in ci["bend_modulus"]] == [1.0, 2.0]
-    rc, out, _ = run(capsys, "fit", tmp_path / "d.csv", "--ci", "3", "--json")
+    rc, out, _ = run(capsys, "fit", "--model", "marko2007", tmp_path / "d.csv", "--ci", "3",
+                     "--json")
     assert [r["sigma"] for r in json.loads(out)["confidence_intervals"]["twist_modulus"]] == [3.0]
     rc, _, err = run(capsys, "fit", tmp_path / "d.csv", "--emcee", "5")
     assert rc == 2 and "emcee must be an integer in [10, 1e+06]" in one_error_line(err)
@@ -666,7 +674,8 @@ def test_fit_ci_range_is_explicit(tmp_path, capsys):
         rc, out, err = run(capsys, "fit", tmp_path / "d.csv", "--ci", bad)
         line = one_error_line(err, "argument --ci", "[0.1, 5]", repr(bad))
         assert rc == 2 and out == "" and "not a probability" in line
-    rc, out, _ = run(capsys, "fit", tmp_path / "d.csv", "--ci", "0.1", "0.5", "5", "--json")
+    rc, out, _ = run(capsys, "fit", "--model", "marko2007", tmp_path / "d.csv", "--ci", "0.1",
+                     "0.5", "5", "--json")
     ci = json.loads(out)["confidence_intervals"]["bend_modulus"]
     assert rc == 0 and [r["sigma"] for r in ci] == [0.1, 0.5, 5.0]
     assert all(r["lower"] is not None and r["upper"] is not None for r in ci[:2])
@@ -684,10 +693,14 @@ def test_fit_passes_the_models_range_error_on(tmp_path, capsys):
                                np.concatenate([good.extension_nm, [300.0, 300.0]]), 1.0)
     write_hat_data(data, tmp_path / "d.csv")
     for extra in ([], ["--json"]):
-        rc, out, err = run(capsys, "fit", tmp_path / "d.csv", *extra)
+        rc, out, err = run(capsys, "fit", tmp_path / "d.csv", "--model", "marko2007", *extra)
         assert rc == 2 and out == ""
         one_error_line(err, "model marko2007 refuses", "F = 0.01 pN (data rows 12, 13)",
                        "force must be > 0.08", "pN for marko2007")
+        rc, out, err = run(capsys, "fit", tmp_path / "d.csv", *extra)  # the default, domains
+        assert rc == 2 and out == ""
+        one_error_line(err, "model domains refuses", "F = 0.01 pN (data rows 12, 13)",
+                       "force must be >= 0.209 pN for the domains model")
     rc, _, err = run(capsys, "fit", tmp_path / "d.csv", "--fix", "temperature=0", "--free",
                      "bend_modulus")
     assert rc == 2
@@ -702,8 +715,8 @@ def test_fit_text_and_json_report_the_same_reduced_chi_square(tmp_path, capsys):
     d = simulate_hat_data("marko2007", [1.0, 2.0], np.linspace(0, 20, 25), {}, noise_nm=2.0,
                           seed=3, torque_noise_pNnm=0.5)
     write_hat_data(d, tmp_path / "d.csv")
-    argv = ["fit", tmp_path / "d.csv", "--use-torque", "--torque-err", "0.5", "--free",
-            "bend_modulus,twist_modulus,turns_offset"]
+    argv = ["fit", tmp_path / "d.csv", "--model", "marko2007", "--use-torque", "--torque-err",
+            "0.5", "--free", "bend_modulus,twist_modulus,turns_offset"]
     rc, text, _ = run(capsys, *argv)
     assert rc == 0
     stats = {k.strip(): v.strip() for k, _, v in

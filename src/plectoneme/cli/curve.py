@@ -47,7 +47,7 @@ def configure_parser(subparsers: Any) -> argparse.ArgumentParser:
         subparsers, NAME, summary="hat curves: extension and torque vs added turns",
         description=(
             "Hat curves of fluctuating DNA: extension and torque versus added turns ΔLk at "
-            "each force, for any model (marko2007 by default, the best validated against "
+            "each force, for any model (domains by default, the one validated against "
             "the Monte Carlo; purohit2008 is the paper's Section 4, eqs. 26-37), at fixed "
             "turns or in a torsional trap (--trap-stiffness, paper footnote 3).  Prints the "
             "buckling turns, jump, post-buckling slope and plateau torque per force; a "

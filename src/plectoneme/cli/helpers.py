@@ -47,9 +47,10 @@ from ..outfiles import STDOUT, check_dir, check_file, csv_cell
 
 PROG = "plectoneme"
 
-#: the default model of ``curve`` and ``fit``: the best validated against the Monte Carlo
-#: today (docs/simulation.md, "How the models compare"); ``--model purohit2008`` is the paper
-DEFAULT_MODEL = "marko2007"
+#: the default model of ``curve`` and ``fit``: the one that meets issue 11's accuracy bar
+#: against the Monte Carlo (docs/models.md, "domains: validation"); ``--model purohit2008``
+#: is the paper, ``--model marko2007`` the default before
+DEFAULT_MODEL = "domains"
 
 #: size bounds (stated in --help; they keep memory under about 1 GB and time bounded)
 MAX_TURNS_POINTS = 10001
@@ -376,7 +377,7 @@ def add_model(p: argparse.ArgumentParser, *, fit: bool = False) -> None:
     from ..models import MODEL_NAMES
 
     p.add_argument("--model", choices=list(MODEL_NAMES), default=DEFAULT_MODEL,
-                   help=f"hat-curve model {default_text(DEFAULT_MODEL)}; the best validated "
+                   help=f"hat-curve model {default_text(DEFAULT_MODEL)}; the one validated "
                         "against the Monte Carlo; purohit2008 is the paper's Section 4")
     for name, (s, models) in model_parameter_specs().items():
         who = ", ".join(models) + " only: "
