@@ -45,7 +45,7 @@ Units everywhere: nm, pN, pN nm, K; linking number in turns.  Run
 EPILOG = """\
 examples:
   plectoneme figures --out figures
-  plectoneme curve --force 1 2 3 --turns 0:30:0.25 --plot hat.png
+  plectoneme curve --force 1 2 3 --turns 0:16:0.25 --plot hat.png
   plectoneme fit data.csv --json
   plectoneme simulate --force 2 --turns 0:20:1 --steps 1e6 --out runs/
 

@@ -54,7 +54,7 @@ def configure_parser(subparsers: Any) -> argparse.ArgumentParser:
             "quantity the grid of turns cannot support (buckling beyond the grid, a slope "
             "from fewer than 3 points) is reported as not determined.  Points where the "
             "model has no solution are NaN (null, empty in CSV).  Units: nm, pN, pN nm, K."),
-        examples=["plectoneme curve --force 1 2 3 --turns 0:30:0.25 --plot hat.png",
+        examples=["plectoneme curve --force 1 2 3 --turns 0:16:0.25 --plot hat.png",
                   "plectoneme curve --force 0.5:3:0.5 --turns 0:30:0.5 --csv hat.csv",
                   "plectoneme curve --model purohit2008 --force 2 --turns 0:30:0.5 --json",
                   ("plectoneme curve --force 2 --turns -20:20:1 --json-records - "
