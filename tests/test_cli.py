@@ -626,7 +626,11 @@ def test_readme_first_command_installs_numba_and_ci_runs_the_linters():
     assert ci[0] == blocks[1]
     assert ci[1:3] == ["ruff check .", "mypy"]
     assert ci[3].endswith("mkdocs build --strict")
-    assert "marko2007" in readme.split("### Which model")[1][:400]
+    from plectoneme.cli.helpers import DEFAULT_MODEL
+
+    which = readme.split("### Which model")[1]
+    assert which.startswith(f": `{DEFAULT_MODEL}` by default")  # the README names the default
+    assert f"use `{DEFAULT_MODEL}` unless told otherwise" in which[:400]
 
 
 def test_fit_with_a_slow_model_counts_curve_evaluations(tmp_path, monkeypatch, capsys):
