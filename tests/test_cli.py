@@ -869,3 +869,14 @@ def test_curve_writes_the_ensemble_statistics_and_the_transition_summary(tmp_pat
     rc, out, _ = run(capsys, "curve", "--model", "domains", "--force", "2", "--turns",
                      "0:11:0.25")
     assert rc == 0 and "the window ends at" in out
+
+
+def test_one_default_model_for_the_command_line_and_the_library():
+    import inspect
+
+    from plectoneme.cli.helpers import DEFAULT_MODEL as cli_default
+    from plectoneme.fitting import fit_hat_curves
+    from plectoneme.models import DEFAULT_MODEL, MODEL_NAMES
+
+    assert DEFAULT_MODEL == cli_default == "domains" and DEFAULT_MODEL in MODEL_NAMES
+    assert inspect.signature(fit_hat_curves).parameters["model"].default == DEFAULT_MODEL

@@ -114,7 +114,7 @@ from .data import (
 )
 from .errors import DataError, NoSolutionError, ParameterError, PlectonemeError
 from .models import MODEL_OPTIONS, get_model
-from .models.base import Model, ParamSpec
+from .models.base import DEFAULT_MODEL, Model, ParamSpec
 
 #: offsets fitted on top of every model's own parameters
 OFFSET_SPECS: tuple[ParamSpec, ...] = (
@@ -659,7 +659,7 @@ def _lmfit_best(result: FitResult) -> Any:
 DOMAINS_OPTIONS = MODEL_OPTIONS["domains"]
 
 
-def fit_hat_curves(data: HatData, model: str = "marko2007",
+def fit_hat_curves(data: HatData, model: str = DEFAULT_MODEL,
                    free: str | Sequence[str] = ("bend_modulus", "twist_modulus"),
                    fixed: Mapping[str, float] | None = None,
                    initial: Mapping[str, float] | None = None,

@@ -12,7 +12,7 @@ from typing import Any
 
 from ..errors import ParameterError
 from . import analytic, domains, purohit  # noqa: F401  (register the models)
-from .base import REGISTRY, Model, ParamSpec
+from .base import DEFAULT_MODEL, REGISTRY, Model, ParamSpec
 from .trap import trap_curve
 
 MODEL_NAMES: tuple[str, ...] = ("purohit2008", "marko2007", "moroz-nelson", "wlc", "domains")
@@ -40,4 +40,5 @@ def get_model(name: str, **options: Any) -> Model:
     return REGISTRY[name](**options)
 
 
-__all__ = ["MODEL_NAMES", "MODEL_OPTIONS", "Model", "ParamSpec", "get_model", "trap_curve"]
+__all__ = ["DEFAULT_MODEL", "MODEL_NAMES", "MODEL_OPTIONS", "Model", "ParamSpec", "get_model",
+           "trap_curve"]

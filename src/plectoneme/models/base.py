@@ -110,6 +110,11 @@ class Model:
 
 REGISTRY: dict[str, Callable[[], Model]] = {}
 
+#: the default model of ``plectoneme curve`` and ``fit`` and of ``fitting.fit_hat_curves``:
+#: the one that meets issue 11's accuracy bar against the Monte Carlo (docs/models.md,
+#: "domains: validation"; since the session of 2026-12-25, ``marko2007`` before)
+DEFAULT_MODEL = "domains"
+
 
 def register(cls: type[Model]) -> type[Model]:
     REGISTRY[cls.name] = cls
