@@ -35,8 +35,9 @@ def main(argv: list[str] | None = None) -> dict[str, dict[str, float]]:
     print(f"{data.n_points} points at forces {', '.join(f'{F:g}' for F in data.forces)} pN "
           f"from {DATA.name}")
 
-    # 2. the fit: marko2007 (the default model), bend and twist moduli free, extension and
-    #    torque with the simulation's own standard errors; profile-likelihood intervals
+    # 2. the fit: marko2007 (named; the default is domains since 2026-12-25), bend and
+    #    twist moduli free, extension and torque with the simulation's own standard
+    #    errors; profile-likelihood intervals
     result = fit_hat_curves(data, "marko2007", free="bend_modulus,twist_modulus",
                             use_torque=True, ci=True)
     print(result.report())

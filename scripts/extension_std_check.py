@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import math
 import re
 import sys
@@ -33,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from plectoneme.cli.helpers import dump_json
 from plectoneme.validation import model_curves
 
 REGIMES = (("before buckling", 0.0, 0.01), ("transition", 0.01, 0.99), ("after buckling", 0.99, 1.01))
@@ -110,17 +110,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name}: {v['points']} points, model / simulation - 1 = {100 * v['mean_rel']:+.2f}% "
               f"on average (rms {100 * v['rms_rel']:.2f}%, largest {100 * v['max_abs_rel']:.1f}%), "
               f"mean z {v['mean_z']:+.2f}")
-    if args.json:
-        def clean(x):
-            if isinstance(x, float) and not math.isfinite(x):
-                return None
-            if isinstance(x, dict):
-                return {k: clean(v) for k, v in x.items()}
-            if isinstance(x, list):
-                return [clean(v) for v in x]
-            return x
-        Path(args.json).write_text(json.dumps(clean(
-            {"summary": total, "conditions": per, "rows": every}), indent=1) + "\n")
+    if args.json:  # the project's one JSON writer (NaN -> null)
+        Path(args.json).write_text(dump_json({"summary": total, "conditions": per,
+                                              "rows": every}, indent=1) + "\n")
     return 0
 
 

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from .. import progress
-from ..curves import PLATEAU_WINDOW_TURNS
+from ..curves import PLATEAU_WINDOW_TURNS, TRANSITION_QUANTITIES
 from ..errors import PlectonemeWarning
 from ..models.base import ParamSpec
 from . import helpers as h
@@ -134,8 +134,6 @@ def transition(c: Any) -> dict[str, float]:
     summarises the simulation: buckling where P(buckled) = 1/2, the jump between the two
     states' mean extensions there, slope and plateau over buckling + 1 to + 6 turns, ext0,
     the torque overshoot); NaN where the grid does not determine them."""
-    from ..curves import TRANSITION_QUANTITIES
-
     s = c.transition()
     return {q: float(s[q]) for q in TRANSITION_QUANTITIES}
 

@@ -42,16 +42,14 @@ import numpy as np
 
 from .. import params
 from ..errors import ParameterError
-from ..models.base import COMMON, ParamSpec
-from ..models.base import DEFAULT_MODEL as _DEFAULT_MODEL
+from ..models.base import COMMON, DEFAULT_MODEL, ParamSpec  # DEFAULT_MODEL: curve's and fit's
 from ..outfiles import STDOUT, check_dir, check_file, csv_cell
 
 PROG = "plectoneme"
 
-#: the default model of ``curve`` and ``fit`` (``models.base.DEFAULT_MODEL``): the one that
-#: meets issue 11's accuracy bar against the Monte Carlo (docs/models.md, "domains:
-#: validation"); ``--model purohit2008`` is the paper, ``--model marko2007`` the default before
-DEFAULT_MODEL = _DEFAULT_MODEL
+# DEFAULT_MODEL (models.base), the default of ``curve`` and ``fit``: the model that meets
+# issue 11's accuracy bar against the Monte Carlo (docs/models.md, "domains: validation");
+# ``--model purohit2008`` is the paper, ``--model marko2007`` the default before
 
 #: size bounds (stated in --help; they keep memory under about 1 GB and time bounded)
 MAX_TURNS_POINTS = 10001
